@@ -1,0 +1,4 @@
+# The gripper controller's state (topic control/gripper_state).
+std_msgs/Header header
+FingerState[] fingers
+float64 force_limit            # contact force the controller never commands beyond [N]

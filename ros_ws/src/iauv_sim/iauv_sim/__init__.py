@@ -1,0 +1,1 @@
+"""The I-AUV multibody model, sensor models and simulator node."""

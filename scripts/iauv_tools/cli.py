@@ -1,0 +1,148 @@
+"""Command-line interface of `scripts/iauv`: the parsers of every subcommand.
+
+Standard library only, so that `--help` works at every level before anything is installed.
+The implementation of each subcommand lives in its own module and runs inside the built
+environment; it re-parses its arguments with the parser defined here.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+DESCRIPTION = """\
+The I-AUV dynamic-manipulation stack (ROS 2 Jazzy): simulator, perception, control and mission.
+On first use, and whenever the pinned requirements or the workspace sources change, it installs the
+pinned dependencies into .venv and builds ros_ws with colcon; later calls reuse them."""
+
+
+def add_test(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "test",
+        help="run the whole test suite (pytest)",
+        description="Run the test suite under tests/ with pytest, in a ROS domain of its own. "
+        "Extra arguments go to pytest, e.g. `scripts/iauv test -k contact -x`.",
+    )
+    parser.add_argument("pytest_args", nargs=argparse.REMAINDER, help="arguments passed to pytest")
+
+
+def add_exec(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "exec",
+        help="run any command inside the environment",
+        description="Run CMD with the stack's environment (venv, built workspace, ROS variables).",
+    )
+    parser.add_argument("program", help="the command to run, e.g. python")
+    parser.add_argument("args", nargs=argparse.REMAINDER, help="its arguments")
+
+
+def add_run(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "run",
+        help="run one node, as `ros2 run` would",
+        description="Run EXECUTABLE of PACKAGE from the built workspace, e.g. "
+        "`scripts/iauv run iauv_sim simulator --ros-args -p seed:=3`.",
+    )
+    parser.add_argument("package", help="package name, e.g. iauv_sim")
+    parser.add_argument("executable", help="executable name, e.g. simulator")
+    parser.add_argument("args", nargs=argparse.REMAINDER, help="arguments of the node (--ros-args ...)")
+
+
+def positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0.0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    return value
+
+
+def add_mission(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "mission",
+        help="run the dynamic-grasp task of the paper end to end",
+        description="Start the simulator and every perception and control node, sequence the task "
+        "(navigation, tracking, positioning, grasping, lifting and carrying), record a bag, and write "
+        "metrics and figures into the output directory.",
+    )
+    parser.add_argument("--speed", type=float, default=0.25, help="cruise speed in m/s (default 0.25)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of every random generator (default 1)")
+    parser.add_argument(
+        "--sensors", choices=("ideal", "noisy"), default="ideal", help="sensor noise (default ideal)"
+    )
+    parser.add_argument("--out", default=None, help="output directory (default results/mission-<time>)")
+    parser.add_argument("--config", default=None, help="a mission YAML file overriding the defaults")
+    parser.add_argument(
+        "--external-sim",
+        action="store_true",
+        help="do not start our simulator; drive one that is already running and honours the contract",
+    )
+    parser.add_argument("--no-report", action="store_true", help="do not draw the figures at the end")
+    parser.add_argument("--quiet", action="store_true", help="no progress line while running")
+
+
+def add_record(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "record",
+        help="record topics into a rosbag2 MCAP bag",
+        description="Record topics into a rosbag2 folder (metadata.yaml version 9, MCAP storage, CDR).",
+    )
+    parser.add_argument("topics", nargs="*", help="topics to record")
+    parser.add_argument("-o", "--output", default=None, help="bag folder to create (default bag-<time>)")
+    parser.add_argument("-a", "--all", action="store_true", help="record every topic, also those appearing later")
+    parser.add_argument("--exclude", default=None, help="regular expression of topics not to record")
+    parser.add_argument(
+        "--chunk-seconds", type=positive_float, default=0.5, help="longest span of data in one chunk (default 0.5 s)"
+    )
+    parser.add_argument("--duration", type=positive_float, default=None, help="stop after this many wall seconds")
+
+
+def add_replay(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "replay",
+        help="publish the messages of a bag with their original timing",
+        description="Publish a bag's messages with their recorded timing scaled by --rate.",
+    )
+    parser.add_argument("bag", help="bag folder")
+    parser.add_argument("--rate", type=positive_float, default=1.0, help="speed factor (default 1.0)")
+    parser.add_argument("--topics", nargs="+", default=None, help="only these topics")
+    parser.add_argument(
+        "--remap", action="append", default=[], metavar="FROM:=TO", help="publish topic FROM as TO (repeatable)"
+    )
+    parser.add_argument("--loop", action="store_true", help="start again at the end")
+    parser.add_argument("--clock", action="store_true", help="publish /clock from the bag's time")
+
+
+def add_bag(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser("bag", help="inspect bags", description="Inspect rosbag2 MCAP bags.")
+    bag_sub = parser.add_subparsers(dest="bag_command", metavar="COMMAND")
+    bag_sub.required = True
+    info = bag_sub.add_parser(
+        "info", help="duration, topics, types, counts, rates", description="Summarise a bag folder."
+    )
+    info.add_argument("bag", help="bag folder")
+
+
+def add_report(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "report",
+        help="redraw a mission's figures and metrics from its bag",
+        description="Recompute metrics.json and the figures of a mission directory from its bag.",
+    )
+    parser.add_argument("directory", help="a mission output directory (holding bag/)")
+
+
+def add_bench(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "bench",
+        help="run the benchmarks and print their figures",
+        description="Speed and memory benchmarks. Without arguments, all of them.",
+    )
+    parser.add_argument("names", nargs="*", help="benchmarks to run (default: all); --list shows them")
+    parser.add_argument("--list", action="store_true", help="list the benchmarks")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="scripts/iauv", description=DESCRIPTION)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for add in (add_mission, add_test, add_run, add_exec, add_record, add_replay, add_bag, add_report, add_bench):
+        add(sub)
+    return parser
