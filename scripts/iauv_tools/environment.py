@@ -111,9 +111,21 @@ def check_interpreter() -> None:
         )
 
 
-def run_checked(command: list[str], env: dict[str, str] | None = None, cwd: Path | None = None) -> None:
-    result = subprocess.run(command, env=env, cwd=cwd, check=False)
+def run_checked(
+    command: list[str], env: dict[str, str] | None = None, cwd: Path | None = None, transcript: Path | None = None
+) -> None:
+    """Run a set-up command; with `transcript`, its output goes there and is shown only if it fails."""
+    if transcript is None:
+        result = subprocess.run(command, env=env, cwd=cwd, check=False)
+    else:
+        transcript.parent.mkdir(parents=True, exist_ok=True)
+        with open(transcript, "w") as output:
+            result = subprocess.run(command, env=env, cwd=cwd, check=False, stdout=output, stderr=subprocess.STDOUT)
     if result.returncode != 0:
+        if transcript is not None:
+            lines = transcript.read_text(errors="replace").splitlines()
+            print("\n".join(lines[-60:]), file=sys.stderr)
+            log(f"full output: {transcript}")
         raise SetupError(f"command failed with exit code {result.returncode}: {' '.join(command)}")
 
 
@@ -195,7 +207,7 @@ def ensure_workspace() -> None:
         for directory in (BUILD, INSTALL):
             shutil.rmtree(directory, ignore_errors=True)
     BUILD_MARKER.write_text("colcon build started; removed when it succeeds\n")
-    log("building the colcon workspace")
+    log("building the colcon workspace (the compiled physics core takes about two minutes)")
     command = [
         str(VENV / "bin" / "colcon"),
         "--log-base",
@@ -216,7 +228,7 @@ def ensure_workspace() -> None:
         "-DCMAKE_BUILD_TYPE=Release",
         "-DBUILD_TESTING=OFF",
     ]
-    run_checked(command, env=build_env(), cwd=WORKSPACE)
+    run_checked(command, env=build_env(), cwd=WORKSPACE, transcript=LOG / "iauv-build-transcript.log")
     write_json_atomically(BUILD_STAMP, expected)
     BUILD_MARKER.unlink()
 

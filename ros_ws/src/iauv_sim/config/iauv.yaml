@@ -87,6 +87,11 @@
         armature: 0.061
         # Viscous friction of the harmonic drive [N m s/rad] (order of magnitude of manufacturer data).
         joint_damping: 2.0
+        # Mechanical end stops at the position limits (spring-damper beyond the limit): 5000 N m/rad stops
+        # a joint driven at full torque within 0.01 rad; the damping makes the stop well damped for the
+        # rotor inertia (zeta ~ 0.5 at 0.061 kg m^2).
+        stop_stiffness: 5000.0
+        stop_damping: 20.0
 
       gripper:
         hand_radius: 0.025    # section "Kinematic and dynamic model of the gripper"
@@ -114,6 +119,9 @@
         # Rotor 1e-8 kg m^2 (Maxon DCX 10 class) through a 256:1 planetary gearhead.
         armature: 6.5e-4
         joint_damping: 0.005      # gearhead viscous friction [N m s/rad]
+        # End stops: full torque (2 N m) overshoots a limit by 0.04 rad; zeta ~ 0.6 for the rotor inertia.
+        stop_stiffness: 50.0
+        stop_damping: 0.2
         camera_offset: 0.002      # camera_optical 2 mm in front of the palm centre, looking along the hand
 
       sensors:
@@ -124,23 +132,27 @@
 
       thrusters:
         # Six thrusters, H square and invertible (eqs 36-37): two stern surge thrusters, one sway thruster
-        # below the CG, three heave thrusters in a triangle. Flattened [x, y, z] triples in base_link.
+        # below the CG, and three heave thrusters, two at the bow and one at the stern, because the arm
+        # and gripper hang at the bow: holding them still takes 57 N of lift and 27 N m (arm down) to
+        # 47 N m (arm stretched forward) of nose-up moment, i.e. 52 N on each bow thruster and -47 N on the
+        # stern one. Flattened [x, y, z] triples and unit directions in base_link.
         positions: [-0.35, 0.2, 0.0,
                     -0.35, -0.2, 0.0,
                     0.0, 0.0, -0.1,
-                    0.3, 0.0, 0.0,
-                    -0.3, 0.2, 0.0,
-                    -0.3, -0.2, 0.0]
+                    0.3, 0.2, 0.0,
+                    0.3, -0.2, 0.0,
+                    -0.35, 0.0, 0.0]
         directions: [1.0, 0.0, 0.0,
                      1.0, 0.0, 0.0,
                      0.0, 1.0, 0.0,
                      0.0, 0.0, 1.0,
                      0.0, 0.0, 1.0,
                      0.0, 0.0, 1.0]
-        # Saturation [N]: a 90 N bollard-thrust class thruster (e.g. Tecnadyne Model 540) derated to a
-        # symmetric +-80 N; rate limit: full reversal (160 N) in 0.4 s, the spin-up time of such motors.
-        max_thrust: 80.0
-        thrust_rate_limit: 400.0
+        # Saturation [N]: a 110 N bollard-thrust class thruster (e.g. Tecnadyne Model 520) derated to a
+        # symmetric +-100 N, twice the static need above; rate limit: full reversal (200 N) in 0.4 s, the
+        # spin-up time of such motors.
+        max_thrust: 100.0
+        thrust_rate_limit: 500.0
 
       hydrodynamics:
         # Links, hand and phalanges are cylinders (section "I-AUV model": "they are of cylindrical shape"),
@@ -191,4 +203,9 @@
         bristle_damping: 28.0
         minimum_friction_force: 0.2
         bristle_release_time: 0.002   # [s] bristles relax once a contact opens
+        # Numerical bounds of the bristle equation for an explicit integrator: the relaxation rate
+        # sigma0 |s| / g is capped at 2000 1/s (0.2 / step at 1e-4 s, 1 / step at 5e-4 s) and the bristle
+        # damping fades with sliding speed, sigma1 exp(-(v / v_d)^2) (Olsson et al. 1998).
+        maximum_bristle_rate: 2000.0
+        bristle_damping_velocity: 0.01
         floor_rim_points: 16          # points per rim of the object tested against the floor

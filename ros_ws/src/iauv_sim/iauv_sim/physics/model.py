@@ -241,6 +241,10 @@ def build_core_parameters(
     )
     actuators.joint_damping = np.array([float(arm["joint_damping"])] * n_arm + [float(gripper["joint_damping"])] * n_fingers)
     actuators.armature = np.array([float(arm["armature"])] * n_arm + [float(gripper["armature"])] * n_fingers)
+    actuators.stop_stiffness = np.array(
+        [float(arm["stop_stiffness"])] * n_arm + [float(gripper["stop_stiffness"])] * n_fingers
+    )
+    actuators.stop_damping = np.array([float(arm["stop_damping"])] * n_arm + [float(gripper["stop_damping"])] * n_fingers)
     parameters.actuators = actuators
 
     environment = _core.EnvironmentParameters()
@@ -277,19 +281,28 @@ class IAUVModel:
         obj: the object's description.
         options: environment and solver settings.
         manipulator: False for the vehicle alone.
+        check_coefficients: False skips the check of the derived coefficients against their formulas
+            (for experiments that change a coefficient on purpose, such as turning damping off).
     """
 
     def __init__(
-        self, robot: dict[str, Any], obj: ObjectDescription, options: PhysicsOptions, manipulator: bool = True
+        self,
+        robot: dict[str, Any],
+        obj: ObjectDescription,
+        options: PhysicsOptions,
+        manipulator: bool = True,
+        check_coefficients: bool = True,
     ) -> None:
-        check_hydrodynamic_coefficients(robot)
+        if check_coefficients:
+            check_hydrodynamic_coefficients(robot)
         if not options.step > 0.0:
             raise ValueError("the integration step must be positive")
         self.robot = robot
         self.object = obj
         self.options = options
         self.description = build_robot_description(robot, manipulator=manipulator)
-        self.core = _core.Multibody(build_core_parameters(robot, obj, options, self.description))
+        self.core_parameters = build_core_parameters(robot, obj, options, self.description)
+        self.core = _core.Multibody(self.core_parameters)
         self.joint_names: list[str] = list(ACTUATED_JOINTS) if manipulator else []
         self.fingertip_frames: list[str] = list(FINGERTIP_FRAMES) if manipulator else []
 

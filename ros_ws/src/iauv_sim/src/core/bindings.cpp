@@ -34,6 +34,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("bristle_damping", &ContactParameters::bristle_damping)
       .def_readwrite("minimum_friction_force", &ContactParameters::minimum_friction_force)
       .def_readwrite("bristle_release_time", &ContactParameters::bristle_release_time)
+      .def_readwrite("maximum_bristle_rate", &ContactParameters::maximum_bristle_rate)
+      .def_readwrite("bristle_damping_velocity", &ContactParameters::bristle_damping_velocity)
       .def_readwrite("floor_rim_points", &ContactParameters::floor_rim_points);
 
   py::class_<HydroBodyParameters>(m, "HydroBodyParameters")
@@ -64,7 +66,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("effort_limit", &ActuatorParameters::effort_limit)
       .def_readwrite("effort_rate_limit", &ActuatorParameters::effort_rate_limit)
       .def_readwrite("joint_damping", &ActuatorParameters::joint_damping)
-      .def_readwrite("armature", &ActuatorParameters::armature);
+      .def_readwrite("armature", &ActuatorParameters::armature)
+      .def_readwrite("stop_stiffness", &ActuatorParameters::stop_stiffness)
+      .def_readwrite("stop_damping", &ActuatorParameters::stop_damping);
 
   py::class_<EnvironmentParameters>(m, "EnvironmentParameters")
       .def(py::init<>())

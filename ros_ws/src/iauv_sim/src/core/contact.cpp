@@ -122,10 +122,15 @@ FrictionResult lugre_friction(const Vector3& bristle, const Vector3& tangential_
   const double speed = tangential_velocity.norm();
   const double g =
       std::max(friction_coefficient(speed, p) * normal_force_magnitude, p.minimum_friction_force);
-  result.bristle_rate =
-      tangential_velocity - (p.bristle_stiffness * speed / g) * tangential - normal_part / p.bristle_release_time;
+  const double rate = std::min(p.bristle_stiffness * speed / g, p.maximum_bristle_rate);
+  result.bristle_rate = tangential_velocity - rate * tangential - normal_part / p.bristle_release_time;
   const Vector3 rate_tangential = result.bristle_rate - result.bristle_rate.dot(normal) * normal;
-  result.force = -(p.bristle_stiffness * tangential + p.bristle_damping * rate_tangential);
+  const double deflection = tangential.norm();
+  const double limit = g / p.bristle_stiffness;
+  const Vector3 saturated = deflection > limit ? Vector3(tangential * (limit / deflection)) : tangential;
+  const double damping_fade = speed / p.bristle_damping_velocity;
+  const double damping = p.bristle_damping * std::exp(-damping_fade * damping_fade);
+  result.force = -(p.bristle_stiffness * saturated + damping * rate_tangential);
   return result;
 }
 

@@ -34,6 +34,8 @@ struct ContactParameters {
   double bristle_damping = 28.0;      // sigma_1 [N s/m]
   double minimum_friction_force = 0.2;  // g_min [N]
   double bristle_release_time = 0.002;  // [s]
+  double maximum_bristle_rate = 2000.0;  // bound on sigma0 |s| / g [1/s] (explicit stability)
+  double bristle_damping_velocity = 0.01;  // v_d of sigma1(v) = sigma1 exp(-(v/v_d)^2) [m/s]
   int floor_rim_points = 16;
 };
 
@@ -78,9 +80,12 @@ struct FrictionResult {
 };
 
 // LuGre friction (Canudas de Wit et al. 1995) on the tangent plane of normal N:
-//   dz/dt = s_t - sigma0 |s_t| / g(s_t) z_t - z_n / t_release,  g = max(mu(|s_t|) f_N, g_min),
-//   F_t = -(sigma0 z_t + sigma1 dz_t/dt).
+//   dz/dt = s_t - min(sigma0 |s_t| / g, r_max) z_t - z_n / t_release,  g = max(mu(|s_t|) f_N, g_min),
+//   F_t = -(sigma0 sat(z_t, g / sigma0) + sigma1 exp(-(|s_t|/v_d)^2) dz_t/dt).
 // In steady sliding F_t = -mu(|s_t|) f_N s_t/|s_t| (eq 20); near zero sliding it is a stiff spring-damper.
+// The rate bound r_max and the saturation of the deflection at its steady-sliding value g / sigma0 keep
+// the bristle equation stable for an explicit integrator at light load and fast slip without changing
+// the steady force; the velocity-dependent bristle damping (Olsson et al. 1998) keeps it dissipative.
 FrictionResult lugre_friction(const Vector3& bristle, const Vector3& tangential_velocity, const Vector3& normal,
                               double normal_force_magnitude, const ContactParameters& p);
 

@@ -89,6 +89,7 @@ struct Multibody::Impl {
   std::vector<HydroBody> bodies;
   std::vector<Fingertip> tips;
   std::vector<int> actuated_v;
+  std::vector<int> actuated_q;
   ButcherTableau tableau;
   Eigen::MatrixXd propeller;  // H, 6 x n (eq 37)
   int nq = 0, nv = 0, n_pairs = 0, nx = 0;
@@ -114,8 +115,11 @@ struct Multibody::Impl {
     if (p.actuators.effort_limit.size() != static_cast<int>(p.actuated_joints.size()) ||
         p.actuators.effort_rate_limit.size() != static_cast<int>(p.actuated_joints.size()) ||
         p.actuators.joint_damping.size() != static_cast<int>(p.actuated_joints.size()) ||
-        p.actuators.armature.size() != static_cast<int>(p.actuated_joints.size())) {
-      throw std::invalid_argument("actuator limits, damping and armature need one value per actuated joint");
+        p.actuators.armature.size() != static_cast<int>(p.actuated_joints.size()) ||
+        p.actuators.stop_stiffness.size() != static_cast<int>(p.actuated_joints.size()) ||
+        p.actuators.stop_damping.size() != static_cast<int>(p.actuated_joints.size())) {
+      throw std::invalid_argument(
+          "actuator limits, damping, armature and end stops need one value per actuated joint");
     }
     for (std::size_t i = 0; i < p.actuated_joints.size(); ++i) {
       if (!model.existJointName(p.actuated_joints[i])) {
@@ -124,6 +128,7 @@ struct Multibody::Impl {
       const pin::JointIndex joint = model.getJointId(p.actuated_joints[i]);
       if (model.nvs[joint] != 1) throw std::invalid_argument("actuated joints must have one degree of freedom");
       actuated_v.push_back(model.idx_vs[joint]);
+      actuated_q.push_back(model.idx_qs[joint]);
       model.armature[model.idx_vs[joint]] = p.actuators.armature[i];
     }
     data = pin::Data(model);
@@ -403,10 +408,17 @@ struct Multibody::Impl {
     pin::rnea(model, data, q_unit, velocity, zero_nv, fext);
     tau = -data.tau;
     tau.head<6>() += propeller * thrust;
+    const auto& actuators = parameters.actuators;
     for (std::size_t i = 0; i < actuated_v.size(); ++i) {
+      const int k = static_cast<int>(i);
       const int index = actuated_v[i];
-      tau[index] += effort[static_cast<int>(i)] -
-                    parameters.actuators.joint_damping[static_cast<int>(i)] * velocity[index];
+      const double position = q_unit[actuated_q[i]];
+      double drive = effort[k] - actuators.joint_damping[k] * velocity[index];
+      const double lower = model.lowerPositionLimit[actuated_q[i]];
+      const double upper = model.upperPositionLimit[actuated_q[i]];
+      if (position > upper) drive -= actuators.stop_stiffness[k] * (position - upper) + actuators.stop_damping[k] * velocity[index];
+      if (position < lower) drive -= actuators.stop_stiffness[k] * (position - lower) + actuators.stop_damping[k] * velocity[index];
+      tau[index] += drive;
     }
     assemble_mass_matrix(q_unit);
     llt.compute(mass);

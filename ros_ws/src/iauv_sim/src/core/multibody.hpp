@@ -50,6 +50,9 @@ struct ActuatorParameters {
   VectorX effort_rate_limit;         // [N m/s]
   VectorX joint_damping;             // viscous friction [N m s/rad]
   VectorX armature;                  // reflected rotor inertia [kg m^2]
+  // Mechanical end stops at the URDF position limits: tau = -k (q - q_limit) - d dq/dt beyond a limit.
+  VectorX stop_stiffness;            // [N m/rad]
+  VectorX stop_damping;              // [N m s/rad]
 };
 
 struct EnvironmentParameters {
