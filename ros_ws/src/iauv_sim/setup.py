@@ -70,6 +70,8 @@ setup(
     description="Multibody model, sensors and simulator node of the I-AUV.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": [],
+        "console_scripts": [
+            "simulator = iauv_sim.simulator_node:main",
+        ],
     },
 )

@@ -1,0 +1,86 @@
+# The simulator's scenario: stepping, the paper's task (section "Task description"), physics options,
+# sensors (section "I-AUV model"). ROS 2 parameter file of the simulator node.
+/**:
+  ros__parameters:
+    seed: 1                       # seed of the one random generator behind every noise
+    stepping: lockstep            # lockstep | realtime (docs/interfaces.md, "Stepping")
+    control_period: 0.01          # [s] one lockstep tick; the controllers' period
+    lockstep_commands: [thrusters/command, arm/command, gripper/command]
+    lockstep_timeout: 1.0         # [s, wall] then the tick is counted missed and the last command held
+    lockstep_wait_for_peers: true # before the first tick, wait for a publisher on every lockstep topic
+    startup_settle: 0.5           # [s, wall] extra wait after the peers appeared, for DDS matching
+    realtime_factor: 1.0          # realtime stepping: simulated seconds per wall second
+    markers_rate: 10.0            # [Hz] visualization_msgs/MarkerArray of the scene
+    diagnostics_rate: 1.0         # [Hz, wall]
+    ground_truth_rate: 100.0      # [Hz]
+
+    physics:
+      # Table 7's reference is ode5 at 1e-4 s; missions use ode5 at 5e-4 s, which test_fast_scheme.py
+      # shows agrees with the reference (docs/model.md, "Integrator").
+      scheme: dormand_prince5
+      step: 0.0005
+      gravity: true
+      buoyancy: true
+      hydrodynamics: true
+      added_mass: true
+      contacts: true
+
+    scenario:
+      # The vehicle starts at rest at the world origin heading east (world x), its CG at this depth.
+      initial_depth: 5.0                # [m] below the surface
+      # Arm at rest (section "Arm's reference trajectory generation and control"): stretched forward
+      # (theta2 = pi/2 turns the arm from straight down to forward), the wrist leaning forward-down
+      # (theta6) so that the camera sees ahead and below and the wrist is away from its singularity.
+      arm_rest: [0.0, 1.5707963267948966, 0.0, 0.0, 0.0, -0.8, 0.0]
+      fingers_rest: [0.35, -0.6, 0.35, -0.6, 0.35, -0.6]
+      # The object stands on the floor "at about -0.6 m (initial depth)" ahead of the vehicle.
+      object_position: [3.0, 0.0]       # [x, y] of its centre in world [m]
+      object_yaw: 0.0                   # [rad]
+      object_depth: 0.6                 # [m] of its centre below the vehicle's initial CG
+      current: [0.0, 0.0, 0.0]          # ocean current in world [m/s]
+      current_amplitude: [0.0, 0.0, 0.0]
+      current_period: 0.0               # [s], 0 for a constant current
+
+    sensors:
+      gps:                              # Adafruit GPS module (paper): 10 Hz, sigma 1.2 m
+        rate: 10.0
+        horizontal_sigma: 1.2           # [m] per horizontal axis
+        vertical_sigma: 2.4             # [m] twice the horizontal, the usual ratio for GPS
+        datum_latitude: 44.095          # [deg] of the world origin (off La Spezia, Italy)
+        datum_longitude: 9.86
+        lose_fix_underwater: false      # true: no fix while the antenna is deeper than fix_depth
+        fix_depth: 0.2                  # [m]
+      pressure:                         # STS DTM digital pressure transmitter (paper): 10 Hz, sigma 0.3 m
+        rate: 10.0
+        depth_sigma: 0.3                # [m] of sea water; the message carries rho g sigma in Pa
+        atmospheric_pressure: 101325.0  # [Pa]
+      imu:                              # Xsens MTi (paper): 100 Hz, orientation sigma 0.1 deg
+        rate: 100.0
+        orientation_sigma: 0.0017453292519943296   # [rad] 0.1 deg per axis
+        # Xsens MTi-630 datasheet: gyro noise density 0.007 deg/s/sqrt(Hz), accelerometer 60 ug/sqrt(Hz);
+        # a sample at rate f has sigma = density sqrt(f).
+        gyro_noise_density: 1.2217304763960306e-04    # [rad/s/sqrt(Hz)]
+        accel_noise_density: 5.886e-04                # [m/s^2/sqrt(Hz)]
+        gyro_bias: [0.0, 0.0, 0.0]      # [rad/s]; the paper compensated biases offline: zero by default
+        gyro_bias_random_walk: 0.0      # [rad/s/sqrt(s)]
+      dvl:                              # Teledyne Explorer DVL (paper): 10 Hz, sigma 0.1 cm/s
+        rate: 10.0
+        velocity_sigma: 0.001           # [m/s] per axis
+        # Bottom lock: the Explorer tracks from about 0.5 m to 80 m of altitude; the paper's vehicle flies
+        # 0.43 m above the floor (DVL at 0.2 m under the CG, object at 0.6 m), so the range check is off
+        # by default as in the paper (minimum 0).
+        minimum_altitude: 0.0
+        maximum_altitude: 80.0
+      joint_states:
+        rate: 100.0
+      wrench:
+        rate: 100.0
+      camera:                           # pinhole on the palm (eye-in-hand)
+        rate: 10.0
+        width: 640
+        height: 480
+        horizontal_fov: 1.2217304763960306   # [rad] 70 deg
+        pixel_noise_sigma: 0.0          # [grey levels], per channel
+        attenuation: false              # underwater light attenuation (Beer-Lambert, per channel)
+        attenuation_coefficients: [0.45, 0.07, 0.05]   # [1/m] red, green, blue (clear coastal water)
+        water_colour: [20, 70, 100]     # [r, g, b] of the water far away
