@@ -94,6 +94,10 @@
         stop_damping: 20.0
 
       gripper:
+        # Bend of the hand on the flange, about the flange's y axis [rad]: the paper ties the palm to the
+        # arm's end-effector frame by "a constant transformation" without giving it. 0 makes the hand
+        # coaxial with link 7; see docs/model.md ("Hand mount") for why the default bends it.
+        mount_angle: 1.3
         hand_radius: 0.025    # section "Kinematic and dynamic model of the gripper"
         hand_length: 0.1      # idem
         hand_mass: 1.5433     # Table 4

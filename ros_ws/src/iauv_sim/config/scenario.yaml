@@ -29,12 +29,16 @@
       # The vehicle starts at rest at the world origin heading east (world x), its CG at this depth.
       initial_depth: 5.0                # [m] below the surface
       # Arm at rest (section "Arm's reference trajectory generation and control"): stretched forward
-      # (theta2 = pi/2 turns the arm from straight down to forward), the wrist leaning forward-down
-      # (theta6) so that the camera sees ahead and below and the wrist is away from its singularity.
-      arm_rest: [0.0, 1.5707963267948966, 0.0, 0.0, 0.0, -0.8, 0.0]
-      fingers_rest: [0.35, -0.6, 0.35, -0.6, 0.35, -0.6]
+      # (theta2 = pi/2 turns the arm from straight down to forward), the wrist leaning forward (theta6)
+      # and the hand turned down (theta7 = pi) so that the camera sees ahead and below; the same as the
+      # arm controller's rest, so nothing moves at t = 0. Fingers open.
+      arm_rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 3.141592653589793]
+      fingers_rest: [0.9, -0.9, 0.9, -0.9, 0.9, -0.9]
       # The object stands on the floor "at about -0.6 m (initial depth)" ahead of the vehicle.
-      object_position: [3.0, 0.0]       # [x, y] of its centre in world [m]
+      # 0.45 m to the side of the path: with link 7 of 0.7 m the hand can hang upright over the object
+      # only 0.35-0.95 m from the shoulder, and an object beside the path stays in that annulus for 1.6 m
+      # of travel instead of 0.6 m (docs/model.md, "Hand mount and reach").
+      object_position: [3.0, 0.45]      # [x, y] of its centre in world [m]
       object_yaw: 0.0                   # [rad]
       object_depth: 0.6                 # [m] of its centre below the vehicle's initial CG
       current: [0.0, 0.0, 0.0]          # ocean current in world [m/s]

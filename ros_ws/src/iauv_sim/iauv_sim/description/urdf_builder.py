@@ -286,7 +286,10 @@ def build_robot_description(robot: dict[str, Any], manipulator: bool = True) -> 
         inertia_diagonal=(hand_transverse, hand_transverse, hand_axial),
         visual=cylinder_visual(hand_radius, hand_length, hand_centre),
     )
-    writer.joint("hand_joint", "fixed", "arm_flange", "hand", np.eye(4))
+    # The hand is tied to the flange (D-H frame 7) by a constant transform (section "Arm's reference
+    # trajectory generation and control"): a bend of mount_angle about the flange's y axis.
+    mount = homogeneous(_rotation_y(float(gripper["mount_angle"])), [0.0, 0.0, 0.0])
+    writer.joint("hand_joint", "fixed", "arm_flange", "hand", mount)
     bodies.append(
         HydroBody(
             "hand",

@@ -1,0 +1,91 @@
+# Parameters of the controllers (vehicle_controller, arm_controller, gripper_controller).
+# Everything a controller needs about the vehicle that is not in robot_description lives here
+# (docs/interfaces.md, "Everything a controller needs about the robot"): thruster layout and limits,
+# the vehicle's hydrostatics for g(eta), gains. The thruster layout must match the vehicle's (for our
+# simulator, config/iauv.yaml of iauv_sim; test_control_config.py checks they agree).
+/**:
+  ros__parameters:
+    control_period: 0.01          # [s] one lockstep tick
+    lockstep: true                # answer each tick once its inputs are in (docs/interfaces.md, "Stepping")
+    wait_for_phase: true          # also wait for mission/phase of the tick (the orchestrator drives the task)
+
+    vehicle:
+      # g(eta) compensation of eq 34: the vehicle's own weight and buoyancy (Table 1 and the 1% excess);
+      # the arm's weight is a disturbance for the integral action (paper, "Results").
+      mass: 100.0                 # Table 1 [kg]
+      buoyancy_ratio: 1.01
+      gravity: 9.81
+      centre_of_buoyancy: [0.0, 0.0, 0.02]   # base_link (FLU) [m]
+      thrusters:
+        positions: [-0.35, 0.2, 0.0, -0.35, -0.2, 0.0, 0.0, 0.0, -0.1, 0.3, 0.2, 0.0, 0.3, -0.2, 0.0, -0.35, 0.0, 0.0]
+        directions: [1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
+        max_thrust: 100.0         # [N], the thrusters' saturation
+      # PID gains per DOF [x, y, z, roll, pitch, yaw] of eq 35, from the rigid-body plus added inertia of
+      # each axis (m + M_A: 127.6, 145.2, 196.5 kg; I + M_A plus the arm's share: about 8, 15, 12 kg m^2)
+      # for a closed-loop bandwidth of 0.5 Hz in translation and 0.8 Hz in rotation, damping 0.9:
+      # kp = J w^2, kd = 2 zeta J w, ki = kp w / 4.
+      kp: [1260.0, 1430.0, 1940.0, 200.0, 380.0, 300.0]
+      kd: [722.0, 821.0, 1111.0, 72.0, 136.0, 109.0]
+      ki: [990.0, 1120.0, 1520.0, 250.0, 480.0, 380.0]
+      # Anti-windup: the integral never asks for more than this generalized force [N, N m] (the arm's
+      # weight in water, 57 N and 47 N m, is what it must hold, with margin).
+      integral_limit: [150.0, 150.0, 150.0, 60.0, 90.0, 60.0]
+      output_limit: [200.0, 200.0, 300.0, 60.0, 120.0, 60.0]
+
+    reference:
+      cruise_speed: 0.25          # [m/s] Table 8 (0.1, 0.2 or 0.25)
+      acceleration_time: 5.0      # [s] Table 8
+      jerk_fraction: 0.2          # trapezoidal acceleration: 1 s of jerk at each end of the 5 s ramp
+      heading: 0.0                # [rad] straight along world x (east), the vehicle's initial heading
+      depth: 0.0                  # world z of the path [m]: the initial depth
+
+    arm:
+      # Rest (navigation phase): stretched forward, the wrist leaning forward so that the camera looks
+      # ahead and down (section "Arm's reference trajectory generation and control"); the elbow slightly
+      # bent keeps the arm away from the stretched-arm singularity.
+      rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 3.141592653589793]
+      # Carry (end of the lifting phase): the hand upright over the cylinder, beside and under the bow,
+      # where the 0.7 m link 7 can reach (palm position in base_link [m]).
+      carry_position: [0.4, 0.45, -0.38]
+      # CLIK (eqs 30-31)
+      clik_position_gain: 8.0     # K_p [1/s]
+      clik_orientation_gain: 8.0  # K_o [1/s]
+      clik_damping: 0.05          # k of eq 31
+      null_space_gain: 0.5        # manipulability gradient
+      joint_limit_gain: 0.5       # joint-range gradient (keeps the redundancy away from the limits)
+      max_joint_speed: 1.5        # [rad/s]
+      # Joint PIDs (eq 32), scaled by the joint-space inertia M_ii(q) (with the rotors' 0.061 kg m^2) for a
+      # bandwidth of 3 Hz and damping 0.8; the integral limit bounds the torque the integral may hold.
+      joint_bandwidth: 3.0        # [Hz]
+      joint_damping_ratio: 0.8
+      joint_integral_ratio: 0.25  # ki = kp w * ratio
+      joint_integral_limit: 30.0  # [N m]
+      armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
+      effort_limit: [50.0, 50.0, 20.0, 40.0, 20.0, 25.0, 10.0]   # [N m], the drives' saturation
+      # Trajectories (eqs 21-23): durations of the blends towards each phase's goal [s]
+      tracking_time: 2.0
+      positioning_time: 3.0
+      descend_time: 2.0
+      lift_time: 2.5
+      carry_time: 4.0
+      abort_time: 3.0
+      lift_height: 0.1            # [m] straight up before carrying
+      safety_height: 0.05         # [m] the palm over the object before descending (paper: "safety distance")
+      tracking_distance: 0.6      # [m] palm to object during tracking, along the camera axis
+
+    gripper:
+      # Finger force/position regulator (eqs 24-27), in each finger's plane.
+      apparent_mass: 0.25         # M_df [kg], about the tip's reflected inertia
+      stiffness: 160.0            # K_pf [N/m]: 4 Hz with M_df
+      damping: 10.0               # K_df [N s/m]: damping ratio 0.8
+      force_proportional: 0.5     # K_ff
+      force_integral: 6.0         # K_if [1/s]
+      force_setpoint: 10.0        # f_d [N]: 3 x 0.5 x 10 N = 15 N of static friction against the 7.9 N object
+      force_limit: 20.0           # [N]: never commanded beyond (not to damage the object)
+      contact_threshold: 0.5      # [N] sensed force that means contact
+      torque_limit: 2.0           # [N m], the finger drives' saturation
+      armature: 6.5e-4            # [kg m^2] the finger drives' reflected rotor inertia
+      open: [0.9, -0.9]           # joint angles of an open finger [rad]: tip 6.4 cm from the hand's axis
+      close_time: 1.2             # [s] blend from open to the contact targets
+      close_delay: 1.2            # [s] after the descent starts, the fingers start closing
+      open_time: 1.0              # [s]

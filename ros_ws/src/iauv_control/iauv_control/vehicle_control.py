@@ -1,0 +1,133 @@
+"""Vehicle control (eqs 1-2, 33-35): six SISO PIDs on the pose error in NED, mapped to body forces.
+
+Fossen's equations live in `world_ned` and `base_link_frd`; the stack's messages are ENU/FLU (REP-103),
+so this module converts at its edges. With F = diag(1, -1, -1), a vector in NED/FRD is F times the
+same vector in ENU/FLU, and R_nb = F R_wb F. Pure.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from iauv_control.pid import PidGains, VectorPid
+from iauv_control.thruster_allocation import ThrusterAllocation
+
+Array = NDArray[np.float64]
+FLIP = np.diag([1.0, -1.0, -1.0])
+
+
+def quaternion_to_matrix(q: Array) -> Array:
+    """Rotation matrix of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def euler_zyx(rotation: Array) -> Array:
+    """Roll, pitch, yaw [rad] (Fossen's zyx convention, R = Rz(psi) Ry(theta) Rx(phi))."""
+    pitch = math.asin(max(-1.0, min(1.0, -rotation[2, 0])))
+    return np.array([math.atan2(rotation[2, 1], rotation[2, 2]), pitch, math.atan2(rotation[1, 0], rotation[0, 0])])
+
+
+def euler_rate_matrix(euler: Array) -> Array:
+    """T(eta_2) of eq 2: d(Theta)/dt = T(Theta) omega (Fossen 2011, eq 2.41)."""
+    phi, theta, _ = euler
+    sphi, cphi, ttheta, ctheta = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
+    return np.array([[1.0, sphi * ttheta, cphi * ttheta], [0.0, cphi, -sphi], [0.0, sphi / ctheta, cphi / ctheta]])
+
+
+def kinematic_jacobian(euler: Array) -> Array:
+    """J_b^n(eta_2) of eq 2 = diag(R_b^n(Theta), T(Theta)), 6x6."""
+    phi, theta, psi = euler
+    rz = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0], [0.0, 0.0, 1.0]])
+    ry = np.array([[math.cos(theta), 0.0, math.sin(theta)], [0.0, 1.0, 0.0], [-math.sin(theta), 0.0, math.cos(theta)]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, math.cos(phi), -math.sin(phi)], [0.0, math.sin(phi), math.cos(phi)]])
+    jacobian = np.zeros((6, 6))
+    jacobian[:3, :3] = rz @ ry @ rx
+    jacobian[3:, 3:] = euler_rate_matrix(euler)
+    return jacobian
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    """Pose in world (ENU) and twist in base_link (FLU), as on navigation/odom."""
+
+    position: Array
+    orientation: Array  # quaternion (x, y, z, w)
+    linear_velocity: Array
+    angular_velocity: Array
+
+    def ned(self) -> tuple[Array, Array]:
+        """eta = [x, y, z, phi, theta, psi] in world_ned and nu = [u, v, w, p, q, r] in base_link_frd."""
+        rotation = FLIP @ quaternion_to_matrix(self.orientation) @ FLIP
+        eta = np.concatenate([FLIP @ self.position, euler_zyx(rotation)])
+        nu = np.concatenate([FLIP @ self.linear_velocity, FLIP @ self.angular_velocity])
+        return eta, nu
+
+
+@dataclass(frozen=True)
+class RestoringForces:
+    """The vehicle's hydrostatics for the g(eta) compensation of eq 34 (Fossen 2011, eq 4.6)."""
+
+    weight: float  # W = m g [N]
+    buoyancy: float  # B = rho V g [N]
+    centre_of_gravity: Array  # r_g in base_link_frd [m]
+    centre_of_buoyancy: Array  # r_b in base_link_frd [m]
+
+    def g(self, euler: Array) -> Array:
+        """Restoring forces and moments g(eta) in base_link_frd (they enter M nu' + ... + g(eta) = tau)."""
+        phi, theta, _ = euler
+        w, b = self.weight, self.buoyancy
+        xg, yg, zg = self.centre_of_gravity
+        xb, yb, zb = self.centre_of_buoyancy
+        sth, cth, sph, cph = math.sin(theta), math.cos(theta), math.sin(phi), math.cos(phi)
+        return np.array(
+            [
+                (w - b) * sth,
+                -(w - b) * cth * sph,
+                -(w - b) * cth * cph,
+                -(yg * w - yb * b) * cth * cph + (zg * w - zb * b) * cth * sph,
+                (zg * w - zb * b) * sth + (xg * w - xb * b) * cth * cph,
+                -(xg * w - xb * b) * cth * sph - (yg * w - yb * b) * sth,
+            ]
+        )
+
+
+def wrap_angle(angle: Array) -> Array:
+    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class VehicleController:
+    """eq 35: tau_PID = Kp e + Kd de/dt + Ki int e on e = eta_d - eta; eq 34: u = J^T tau_PID + g(eta);
+    eq 33: S = H^+ u. The paper writes J_b^n tau_PID; generalized forces map with the transpose of the
+    velocity Jacobian (eta' = J nu, so tau_body = J^T tau_eta; Fossen 2011, eq 12.96).
+    """
+
+    def __init__(self, gains: PidGains, restoring: RestoringForces, allocation: ThrusterAllocation) -> None:
+        self.pid = VectorPid(gains)
+        self.restoring = restoring
+        self.allocation = allocation
+        self.saturated = False
+
+    def update(self, state: VehicleState, reference: VehicleState, dt: float) -> tuple[Array, Array]:
+        """Thrusts [N] and the body wrench asked for [N, N m] (FLU) for one control period `dt` [s]."""
+        eta, nu = state.ned()
+        eta_d, nu_d = reference.ned()
+        jacobian = kinematic_jacobian(eta[3:])
+        error = eta_d - eta
+        error[3:] = wrap_angle(error[3:])
+        error_rate = kinematic_jacobian(eta_d[3:]) @ nu_d - jacobian @ nu
+        tau_eta = self.pid.update(error, error_rate, dt)
+        wrench_frd = jacobian.T @ tau_eta + self.restoring.g(eta[3:])
+        wrench = np.concatenate([FLIP @ wrench_frd[:3], FLIP @ wrench_frd[3:]])
+        thrust, self.saturated = self.allocation.allocate(wrench)
+        return thrust, wrench
