@@ -1,0 +1,187 @@
+"""Navigation: an error-state extended Kalman filter of the vehicle's pose and velocity. Pure.
+
+Nominal state: position p and velocity v in world (ENU, z up), attitude q (base_link -> world), and the
+accelerometer and gyro biases. Error state (15): [dp, dv, dtheta (local), db_a, db_g]. The IMU drives the
+prediction (strapdown: v' = R (f - b_a) + g, q' = q (x) (w - b_g)); updates come from the IMU's own
+orientation (sigma 0.1 deg), the DVL's velocity over ground in its frame, the pressure sensor's depth and
+the GPS's horizontal position (Sola 2017, "Quaternion kinematics for the error-state Kalman filter").
+Each update is gated: an innovation whose Mahalanobis distance exceeds the chi-square quantile is
+rejected as an outlier and counted. A sensor that falls silent just stops updating; the prediction
+carries the estimate (DVL dead reckoning through GPS or pressure dropouts, and so on).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+GATE = {1: 10.83, 2: 13.82, 3: 16.27}  # chi-square 99.9% quantiles by degrees of freedom
+
+
+def skew(v: Array) -> Array:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class FilterConfig:
+    gravity: float  # [m/s^2]
+    accel_noise: float  # accelerometer white noise sigma per sample [m/s^2]
+    gyro_noise: float  # gyro white noise sigma per sample [rad/s]
+    accel_bias_walk: float  # [m/s^2/sqrt(s)]
+    gyro_bias_walk: float  # [rad/s/sqrt(s)]
+    imu_rate: float  # [Hz], to turn per-sample sigmas into densities
+    orientation_sigma: float  # [rad] of the IMU's orientation output
+    dvl_sigma: float  # [m/s]
+    depth_sigma: float  # [m]
+    gps_sigma: float  # [m] horizontal, per axis
+    dvl_position: Array  # DVL in base_link [m]
+    pressure_position: Array  # pressure sensor in base_link [m]
+    gps_position: Array  # GPS antenna in base_link [m]
+    initial_position_sigma: float  # [m]
+    initial_velocity_sigma: float  # [m/s]
+    initial_bias_sigma: tuple[float, float] = (0.05, 0.005)  # accelerometer [m/s^2], gyro [rad/s]
+
+
+@dataclass
+class Rejections:
+    orientation: int = 0
+    dvl: int = 0
+    depth: int = 0
+    gps: int = 0
+
+
+@dataclass
+class NavigationFilter:
+    config: FilterConfig
+    position: Array = field(default_factory=lambda: np.zeros(3))
+    velocity: Array = field(default_factory=lambda: np.zeros(3))
+    rotation: Array = field(default_factory=lambda: np.eye(3))
+    accel_bias: Array = field(default_factory=lambda: np.zeros(3))
+    gyro_bias: Array = field(default_factory=lambda: np.zeros(3))
+    covariance: Array = field(default_factory=lambda: np.eye(15))
+    time: float | None = None
+    angular_velocity: Array = field(default_factory=lambda: np.zeros(3))  # last bias-corrected gyro [rad/s]
+    specific_force: Array = field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
+    rejections: Rejections = field(default_factory=Rejections)
+
+    def __post_init__(self) -> None:
+        c = self.config
+        diagonal = np.concatenate([
+            [c.initial_position_sigma**2] * 3, [c.initial_velocity_sigma**2] * 3, [math.radians(5.0) ** 2] * 3,
+            [c.initial_bias_sigma[0] ** 2] * 3, [c.initial_bias_sigma[1] ** 2] * 3,
+        ])
+        self.covariance = np.diag(diagonal)
+        self.specific_force = np.array([0.0, 0.0, c.gravity])
+
+    # -- prediction ------------------------------------------------------------------------------
+    def predict(self, time: float, specific_force: Array | None = None, angular_velocity: Array | None = None) -> None:
+        """Propagate to `time` [s] with an IMU sample (specific force [m/s^2] and rate [rad/s] in
+        base_link); without one, the last sample is held."""
+        if specific_force is not None:
+            self.specific_force = np.asarray(specific_force, dtype=float)
+        if angular_velocity is not None:
+            self.angular_velocity = np.asarray(angular_velocity, dtype=float) - self.gyro_bias
+        if self.time is None:
+            self.time = time
+            return
+        dt = time - self.time
+        if dt <= 0.0:
+            return
+        self.time = time
+        c = self.config
+        f = self.specific_force - self.accel_bias
+        w = self.angular_velocity
+        r = self.rotation
+        acceleration = r @ f + np.array([0.0, 0.0, -c.gravity])
+        self.position = self.position + self.velocity * dt + 0.5 * acceleration * dt * dt
+        self.velocity = self.velocity + acceleration * dt
+        self.rotation = r @ pin.exp3(w * dt)
+        transition = np.eye(15)
+        transition[0:3, 3:6] = np.eye(3) * dt
+        transition[3:6, 6:9] = -r @ skew(f) * dt
+        transition[3:6, 9:12] = -r * dt
+        transition[6:9, 6:9] = pin.exp3(w * dt).T
+        transition[6:9, 12:15] = -np.eye(3) * dt
+        noise = np.zeros((15, 15))
+        density_a = c.accel_noise**2 / c.imu_rate
+        density_g = c.gyro_noise**2 / c.imu_rate
+        noise[3:6, 3:6] = np.eye(3) * density_a * dt
+        noise[6:9, 6:9] = np.eye(3) * density_g * dt
+        noise[9:12, 9:12] = np.eye(3) * c.accel_bias_walk**2 * dt
+        noise[12:15, 12:15] = np.eye(3) * c.gyro_bias_walk**2 * dt
+        self.covariance = transition @ self.covariance @ transition.T + noise
+
+    # -- updates ---------------------------------------------------------------------------------
+    def _update(self, residual: Array, h: Array, variance: Array, kind: str) -> bool:
+        s = h @ self.covariance @ h.T + variance
+        distance = float(residual @ np.linalg.solve(s, residual))
+        if distance > GATE[len(residual)]:
+            setattr(self.rejections, kind, getattr(self.rejections, kind) + 1)
+            return False
+        gain = self.covariance @ h.T @ np.linalg.inv(s)
+        correction = gain @ residual
+        identity = np.eye(15)
+        joseph = identity - gain @ h
+        self.covariance = joseph @ self.covariance @ joseph.T + gain @ variance @ gain.T
+        self.position = self.position + correction[0:3]
+        self.velocity = self.velocity + correction[3:6]
+        self.rotation = self.rotation @ pin.exp3(correction[6:9])
+        self.accel_bias = self.accel_bias + correction[9:12]
+        self.gyro_bias = self.gyro_bias + correction[12:15]
+        return True
+
+    def update_orientation(self, measured: Array) -> bool:
+        """The IMU's orientation output (base_link -> world rotation matrix)."""
+        h = np.zeros((3, 15))
+        h[:, 6:9] = np.eye(3)
+        residual = pin.log3(self.rotation.T @ measured)
+        return self._update(residual, h, np.eye(3) * self.config.orientation_sigma**2, "orientation")
+
+    def update_dvl(self, measured: Array) -> bool:
+        """Velocity over ground at the DVL, in its frame (base_link axes) [m/s]."""
+        c = self.config
+        body_velocity = self.rotation.T @ self.velocity
+        predicted = body_velocity + np.cross(self.angular_velocity, c.dvl_position)
+        h = np.zeros((3, 15))
+        h[:, 3:6] = self.rotation.T
+        h[:, 6:9] = skew(body_velocity)
+        return self._update(np.asarray(measured) - predicted, h, np.eye(3) * c.dvl_sigma**2, "dvl")
+
+    def update_height(self, sensor_height: float) -> bool:
+        """World height of the pressure sensor, from its depth and the surface's height [m]."""
+        c = self.config
+        lever = self.rotation @ c.pressure_position
+        h = np.zeros((1, 15))
+        h[0, 2] = 1.0
+        h[0, 6:9] = -(self.rotation @ skew(c.pressure_position))[2]
+        residual = np.array([sensor_height - (self.position[2] + lever[2])])
+        return self._update(residual, h, np.array([[c.depth_sigma**2]]), "depth")
+
+    def update_gps(self, east: float, north: float) -> bool:
+        """Horizontal position of the antenna in world [m]."""
+        c = self.config
+        lever = self.rotation @ c.gps_position
+        h = np.zeros((2, 15))
+        h[:, 0:2] = np.eye(2)
+        h[:, 6:9] = -(self.rotation @ skew(c.gps_position))[:2]
+        residual = np.array([east, north]) - (self.position[:2] + lever[:2])
+        return self._update(residual, h, np.eye(2) * c.gps_sigma**2, "gps")
+
+    def initialise_attitude(self, measured: Array) -> None:
+        self.rotation = np.asarray(measured, dtype=float).copy()
+
+
+def geodetic_to_local(latitude: float, longitude: float, latitude0: float, longitude0: float) -> tuple[float, float]:
+    """East and north [m] of a point from a datum, tangent plane with WGS-84 radii of curvature at the datum."""
+    a, e2 = 6378137.0, 6.69437999014e-3
+    phi = math.radians(latitude0)
+    s2 = math.sin(phi) ** 2
+    meridian = a * (1.0 - e2) / (1.0 - e2 * s2) ** 1.5
+    prime_vertical = a / math.sqrt(1.0 - e2 * s2)
+    return (math.radians(longitude - longitude0) * prime_vertical * math.cos(phi),
+            math.radians(latitude - latitude0) * meridian)
