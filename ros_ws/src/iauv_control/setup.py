@@ -23,7 +23,9 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-
+            "vehicle_controller = iauv_control.vehicle_controller_node:main",
+            "arm_controller = iauv_control.arm_controller_node:main",
+            "gripper_controller = iauv_control.gripper_controller_node:main",
         ],
     },
 )

@@ -23,7 +23,9 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-
+            "navigation = iauv_perception.navigation_node:main",
+            "pose_estimation = iauv_perception.pose_estimation_node:main",
+            "grasp_planner = iauv_perception.grasp_planner_node:main",
         ],
     },
 )

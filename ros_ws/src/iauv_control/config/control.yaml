@@ -5,8 +5,7 @@
 # simulator, config/iauv.yaml of iauv_sim; test_control_config.py checks they agree).
 /**:
   ros__parameters:
-    control_period: 0.01          # [s] one lockstep tick
-    lockstep: true                # answer each tick once its inputs are in (docs/interfaces.md, "Stepping")
+    control_period: 0.01          # [s] one lockstep tick; each tick is answered once its inputs are in
     wait_for_phase: true          # also wait for mission/phase of the tick (the orchestrator drives the task)
 
     vehicle:
@@ -86,6 +85,7 @@
       torque_limit: 2.0           # [N m], the finger drives' saturation
       armature: 6.5e-4            # [kg m^2] the finger drives' reflected rotor inertia
       open: [0.9, -0.9]           # joint angles of an open finger [rad]: tip 6.4 cm from the hand's axis
+      fingertip_radius: 0.0075    # [m] the tip spheres (not in the URDF, which has frames only)
       close_time: 1.2             # [s] blend from open to the contact targets
       close_delay: 1.2            # [s] after the descent starts, the fingers start closing
       open_time: 1.0              # [s]

@@ -1,0 +1,26 @@
+# Pose estimation (pose_estimation node) and grasp planning (grasp_planner node).
+/**:
+  ros__parameters:
+    detector:
+      hue_tolerance: 8            # OpenCV hue units: half the gap between the markers' hues (22)
+      minimum_saturation: 120
+      minimum_value: 60
+      minimum_area: 4.0           # [px^2]
+      minimum_markers: 4          # POSIT needs four non-coplanar points
+      pixel_sigma_floor: 0.3      # [px] smallest image-point sigma for the pose covariance
+    planner:
+      # Surface discretisation (the paper: 1325 points for the cylinder, 1091 for the sphere)
+      cylinder_around: 45
+      cylinder_along: 25
+      cylinder_cap_points: 100
+      sphere_points: 1091
+      # Virtual-force gains (eq 41) and stopping rule
+      k_cm: 200.0                 # [N/m]
+      k_a: 1.0                    # [N]
+      k_e: 1.0                    # [N/rad]
+      k_beta: 3.0                 # [N/rad]
+      threshold: 0.05             # alpha [N]
+      max_iterations: 500
+      safety_distance: 0.01       # [m] kept from the surface during the iterations
+      # Initial candidates, object frame [x, y, z] x 3: deliberately not equilateral (Figures 24-25)
+      initial_candidates: [0.025, 0.0, 0.02, 0.0192, 0.0161, -0.01, -0.0234, -0.0088, 0.005]
