@@ -92,6 +92,9 @@ def add_record(sub: argparse._SubParsersAction) -> None:
         "--chunk-seconds", type=positive_float, default=0.5, help="longest span of data in one chunk (default 0.5 s)"
     )
     parser.add_argument("--duration", type=positive_float, default=None, help="stop after this many wall seconds")
+    parser.add_argument(
+        "--use-sim-time", action="store_true", help="stamp messages with sim time from /clock (log time = sim time)"
+    )
 
 
 def add_replay(sub: argparse._SubParsersAction) -> None:

@@ -84,8 +84,6 @@ def main(argv: list[str]) -> int:
     if arguments.command == "run":
         return run_node(arguments.package, arguments.executable, arguments.args, env.variables)
     module = MODULE_COMMANDS[arguments.command]
-    command = [str(env.python), "-m", module, *argv[1:]]
-    try:
-        return subprocess.run(command, env=env.variables, check=False).returncode
-    except KeyboardInterrupt:
-        return 130
+    # exec: the subcommand is this very process, so that signals sent to scripts/iauv reach it
+    os.execve(env.python, [str(env.python), "-m", module, *argv[1:]], env.variables)
+    return 0  # not reached

@@ -265,6 +265,8 @@ def runtime_env() -> dict[str, str]:
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     # DDS must never leave this machine; a user who wants otherwise sets it explicitly.
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    # Transports: big shared-memory segments for the images, UDP on loopback only (config/fastdds.xml).
+    env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(REPO / "config" / "fastdds.xml"))
     env["IAUV_REPO"] = str(REPO)
     return env
 

@@ -16,6 +16,7 @@ IDLE, NAVIGATION, TRACKING, POSITIONING, GRASPING, LIFTING, COMPLETED, ABORTED =
 @dataclass(frozen=True)
 class PhaseSettings:
     seen_frames: int = 2  # consecutive valid pose estimates that mean "in view"
+    seen_sigma: float = 0.05  # [m] an estimate counts as seen when its position sigma is below this
     threshold_distance: float = 1.0  # [m] palm to object: the hemisphere that starts the positioning
     lost_time: float = 3.0  # [s] without a pose estimate while tracking or positioning: lost
     aligned_angle: float = 0.15  # [rad] hand axis to object axis, to start grasping

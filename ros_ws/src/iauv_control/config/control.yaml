@@ -42,7 +42,7 @@
       # Rest (navigation phase): stretched forward, the wrist leaning forward so that the camera looks
       # ahead and down (section "Arm's reference trajectory generation and control"); the elbow slightly
       # bent keeps the arm away from the stretched-arm singularity.
-      rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 3.141592653589793]
+      rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 0.0]
       # Carry (end of the lifting phase): the hand upright over the cylinder, beside and under the bow,
       # where the 0.7 m link 7 can reach (palm position in base_link [m]).
       carry_position: [0.4, 0.45, -0.38]
@@ -54,8 +54,11 @@
       joint_limit_gain: 0.5       # joint-range gradient (keeps the redundancy away from the limits)
       max_joint_speed: 1.5        # [rad/s]
       # Joint PIDs (eq 32), scaled by the joint-space inertia M_ii(q) (with the rotors' 0.061 kg m^2) for a
-      # bandwidth of 3 Hz and damping 0.8; the integral limit bounds the torque the integral may hold.
-      joint_bandwidth: 3.0        # [Hz]
+      # bandwidth of 1.5 Hz and damping 0.8; the integral limit bounds the torque the integral may hold.
+      # At 2-3 Hz the pitch-plane joints (2, 4, 6) limit-cycle with the vehicle's pitch through the
+      # drives' torque rate limits (measured at rest: joint 6 std 0.026 rad at 2 Hz, 0.15 rad at 3 Hz;
+      # 0.003 rad at 1.5 Hz).
+      joint_bandwidth: 1.5        # [Hz]
       joint_damping_ratio: 0.8
       joint_integral_ratio: 0.25  # ki = kp w * ratio
       joint_integral_limit: 30.0  # [N m]

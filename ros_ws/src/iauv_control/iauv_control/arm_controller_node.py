@@ -91,7 +91,7 @@ class ArmControllerNode(Node):
         self.phase = MissionPhase.IDLE
         self.phase_start = 0.0
         self.phase_handled: int | None = None
-        self.track = ObjectTrack(smoothing=0.3)
+        self.track = ObjectTrack()
         self.plan: tuple[np.ndarray, np.ndarray] | None = None
         self.grasp: GraspGeometry | None = None
         self.turned: GraspGeometry | None = None
@@ -158,7 +158,8 @@ class ArmControllerNode(Node):
         q = self.robot.configuration(dict(zip(joints.name, joints.position, strict=True)))
         world_from_base = se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation)
         camera = world_from_base * self.robot.placement_in_base(q, "camera_optical")
-        self.track.update(stamp * 1e-9, camera, se3_of(message.pose.pose.position, message.pose.pose.orientation))
+        covariance = np.asarray(message.pose.covariance, dtype=float).reshape(6, 6)
+        self.track.update(stamp * 1e-9, camera, se3_of(message.pose.pose.position, message.pose.pose.orientation), covariance)
 
     def on_tick(self, message: JointState) -> None:
         stamp = stamp_ns(message.header.stamp)

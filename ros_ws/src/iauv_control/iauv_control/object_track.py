@@ -1,10 +1,11 @@
 """The object's pose in world from the camera's estimates, for an object at rest on the floor. Pure.
 
-Each estimate (the object in camera_optical, at the image's tick) goes to world through the navigation's
-vehicle pose and the arm's forward kinematics at that tick, and is blended into the track with a first-
-order filter of time constant `smoothing` (the object does not move until it is grasped, so averaging
-beats the estimates' noise). Between images, the object in the arm's frame follows from the vehicle's
-current pose estimate.
+Each estimate (the object in camera_optical at the image's tick, with POSIT's covariance) goes to world
+through the navigation's vehicle pose and the arm's forward kinematics at that tick. The object does not
+move until it is grasped, so the track is the covariance-weighted fusion of the estimates (a Kalman
+filter on a constant with a little process noise): distant, uncertain estimates barely move it, close
+ones dominate, and an estimate more than `gate` sigmas away is rejected as an outlier. Between images,
+the object in the arm's frame follows from the vehicle's current pose estimate.
 """
 
 from __future__ import annotations
@@ -12,31 +13,55 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+GATE = 16.27  # chi-square 99.9% with 3 degrees of freedom
+
 
 class ObjectTrack:
-    def __init__(self, smoothing: float) -> None:
-        if not smoothing >= 0.0:
-            raise ValueError("smoothing must be >= 0")
-        self.smoothing = smoothing
+    def __init__(self, position_drift: float = 0.01, angle_drift: float = 0.01) -> None:
+        """Args: position_drift [m/sqrt(s)], angle_drift [rad/sqrt(s)]: how fast the track may forget."""
+        self.position_drift = position_drift
+        self.angle_drift = angle_drift
         self.pose: pin.SE3 | None = None
+        self.position_covariance = np.eye(3)
+        self.angle_covariance = np.eye(3)
         self.last_time: float | None = None
-        self.estimates = 0
+        self.accepted = 0
+        self.rejected = 0
 
-    def update(self, time: float, world_from_camera: pin.SE3, camera_from_object: pin.SE3) -> None:
+    def update(self, time: float, world_from_camera: pin.SE3, camera_from_object: pin.SE3, covariance: np.ndarray) -> bool:
+        """Fuse one estimate; `covariance` is POSIT's 6x6 over (position, rotation vector) in the camera frame.
+        Returns False when the estimate is rejected."""
         measured = world_from_camera * camera_from_object
-        if self.pose is None or self.last_time is None:
+        rotation = world_from_camera.rotation
+        position_noise = rotation @ covariance[:3, :3] @ rotation.T
+        angle_noise = rotation @ covariance[3:, 3:] @ rotation.T
+        if self.pose is None:
             self.pose = measured
-        else:
-            dt = max(time - self.last_time, 0.0)
-            weight = dt / (self.smoothing + dt) if self.smoothing > 0.0 else 1.0
-            translation = self.pose.translation + weight * (measured.translation - self.pose.translation)
-            rotation = self.pose.rotation @ pin.exp3(weight * pin.log3(self.pose.rotation.T @ measured.rotation))
-            self.pose = pin.SE3(rotation, translation)
+            self.position_covariance, self.angle_covariance = position_noise, angle_noise
+            self.last_time, self.accepted = time, 1
+            return True
+        dt = max(time - (self.last_time or time), 0.0)
+        prior_p = self.position_covariance + np.eye(3) * self.position_drift**2 * dt
+        prior_a = self.angle_covariance + np.eye(3) * self.angle_drift**2 * dt
+        innovation = measured.translation - self.pose.translation
+        s = prior_p + position_noise
+        if float(innovation @ np.linalg.solve(s, innovation)) > GATE:
+            self.rejected += 1
+            return False
+        gain = prior_p @ np.linalg.inv(s)
+        translation = self.pose.translation + gain @ innovation
+        self.position_covariance = (np.eye(3) - gain) @ prior_p
+        angle_gain = prior_a @ np.linalg.inv(prior_a + angle_noise)
+        turn = angle_gain @ pin.log3(measured.rotation @ self.pose.rotation.T)
+        self.angle_covariance = (np.eye(3) - angle_gain) @ prior_a
+        self.pose = pin.SE3(pin.exp3(turn) @ self.pose.rotation, translation)
         self.last_time = time
-        self.estimates += 1
+        self.accepted += 1
+        return True
 
-    def seen_since(self, time: float) -> bool:
-        return self.last_time is not None and self.last_time >= time
+    def position_sigma(self) -> float:
+        """Largest standard deviation of the tracked position [m]."""
+        return float(np.sqrt(np.max(np.linalg.eigvalsh(self.position_covariance))))
 
     def in_frame(self, world_from_frame: pin.SE3) -> pin.SE3 | None:
         """The object's pose in a frame whose placement in world is given."""

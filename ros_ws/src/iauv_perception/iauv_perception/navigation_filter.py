@@ -66,6 +66,7 @@ class NavigationFilter:
     covariance: Array = field(default_factory=lambda: np.eye(15))
     time: float | None = None
     angular_velocity: Array = field(default_factory=lambda: np.zeros(3))  # last bias-corrected gyro [rad/s]
+    previous_angular_velocity: Array = field(default_factory=lambda: np.zeros(3))  # the one before [rad/s]
     specific_force: Array = field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
     rejections: Rejections = field(default_factory=Rejections)
 
@@ -80,12 +81,18 @@ class NavigationFilter:
 
     # -- prediction ------------------------------------------------------------------------------
     def predict(self, time: float, specific_force: Array | None = None, angular_velocity: Array | None = None) -> None:
-        """Propagate to `time` [s] with an IMU sample (specific force [m/s^2] and rate [rad/s] in
-        base_link); without one, the last sample is held."""
+        """Propagate to `time` [s] with the IMU sample stamped `time`: the mean specific force [m/s^2] and
+        angular rate [rad/s] in base_link over the sample period that ends at `time`, as a strapdown
+        IMU's increments give them (docs/interfaces.md, imu/data). Without a sample, the last is held.
+        The rotation is integrated exactly for a constant rate and the specific force is applied at the
+        mid-interval attitude, so the prediction is exact for the sensor's own increments."""
         if specific_force is not None:
             self.specific_force = np.asarray(specific_force, dtype=float)
         if angular_velocity is not None:
+            self.previous_angular_velocity = self.angular_velocity
             self.angular_velocity = np.asarray(angular_velocity, dtype=float) - self.gyro_bias
+            if self.time is None:
+                self.previous_angular_velocity = self.angular_velocity
         if self.time is None:
             self.time = time
             return
@@ -97,15 +104,16 @@ class NavigationFilter:
         f = self.specific_force - self.accel_bias
         w = self.angular_velocity
         r = self.rotation
-        acceleration = r @ f + np.array([0.0, 0.0, -c.gravity])
+        step = pin.exp3(w * dt)
+        acceleration = r @ pin.exp3(0.5 * w * dt) @ f + np.array([0.0, 0.0, -c.gravity])
         self.position = self.position + self.velocity * dt + 0.5 * acceleration * dt * dt
         self.velocity = self.velocity + acceleration * dt
-        self.rotation = r @ pin.exp3(w * dt)
+        self.rotation = r @ step
         transition = np.eye(15)
         transition[0:3, 3:6] = np.eye(3) * dt
         transition[3:6, 6:9] = -r @ skew(f) * dt
         transition[3:6, 9:12] = -r * dt
-        transition[6:9, 6:9] = pin.exp3(w * dt).T
+        transition[6:9, 6:9] = step.T
         transition[6:9, 12:15] = -np.eye(3) * dt
         noise = np.zeros((15, 15))
         density_a = c.accel_noise**2 / c.imu_rate
@@ -143,14 +151,21 @@ class NavigationFilter:
         return self._update(residual, h, np.eye(3) * self.config.orientation_sigma**2, "orientation")
 
     def update_dvl(self, measured: Array) -> bool:
-        """Velocity over ground at the DVL, in its frame (base_link axes) [m/s]."""
+        """Velocity over ground at the DVL, in its frame (base_link axes) [m/s]. The lever-arm term needs
+        the rate at the measurement's instant: the IMU gives the mean over its last period, so the rate
+        is extrapolated half a period ahead from the last two samples, and the extrapolation's own
+        error (half the change between them) is added to the measurement's variance."""
         c = self.config
+        rate = self.angular_velocity + 0.5 * (self.angular_velocity - self.previous_angular_velocity)
+        rate_sigma = max(c.gyro_noise, 0.5 * float(np.linalg.norm(self.angular_velocity - self.previous_angular_velocity)))
         body_velocity = self.rotation.T @ self.velocity
-        predicted = body_velocity + np.cross(self.angular_velocity, c.dvl_position)
+        predicted = body_velocity + np.cross(rate, c.dvl_position)
         h = np.zeros((3, 15))
         h[:, 3:6] = self.rotation.T
         h[:, 6:9] = skew(body_velocity)
-        return self._update(np.asarray(measured) - predicted, h, np.eye(3) * c.dvl_sigma**2, "dvl")
+        h[:, 12:15] = skew(c.dvl_position)
+        variance = np.eye(3) * (c.dvl_sigma**2 + (rate_sigma * float(np.linalg.norm(c.dvl_position))) ** 2)
+        return self._update(np.asarray(measured) - predicted, h, variance, "dvl")
 
     def update_height(self, sensor_height: float) -> bool:
         """World height of the pressure sensor, from its depth and the surface's height [m]."""
@@ -173,7 +188,11 @@ class NavigationFilter:
         return self._update(residual, h, np.eye(2) * c.gps_sigma**2, "gps")
 
     def initialise_attitude(self, measured: Array) -> None:
+        """Start from the IMU's orientation output (base_link -> world), with its sigma."""
         self.rotation = np.asarray(measured, dtype=float).copy()
+        self.covariance[6:9, :] = 0.0
+        self.covariance[:, 6:9] = 0.0
+        self.covariance[6:9, 6:9] = np.eye(3) * self.config.orientation_sigma**2
 
 
 def geodetic_to_local(latitude: float, longitude: float, latitude0: float, longitude0: float) -> tuple[float, float]:

@@ -74,8 +74,9 @@
         tube_outer_radius: 0.02
         tube_wall: 0.002
         tube_density: 2700.0
-        # Joint position limits [rad]: the mechanical range of a typical 7-DOF underwater arm joint.
-        position_limit: [3.05, 3.05, 3.05, 3.05, 3.05, 3.05, 3.05]
+        # Joint position limits [rad]: +-175 deg for the pitch joints (2, 4, 6) and the shoulder roll, +-270 deg
+        # for the link rolls 3, 5, 7 (wrist rolls usually turn further).
+        position_limit: [3.05, 3.05, 4.71, 3.05, 4.71, 3.05, 4.71]
         # Torque saturation [N m]: 2.5x the static torque of the stretched arm in water at that joint
         # (shoulder 20.6, elbow 13.4, wrist 9.7 N m), rolls sized alike; comparable to electric
         # underwater arms such as the ECA ARM 7E (30-50 N m joints).
@@ -97,7 +98,7 @@
         # Bend of the hand on the flange, about the flange's y axis [rad]: the paper ties the palm to the
         # arm's end-effector frame by "a constant transformation" without giving it. 0 makes the hand
         # coaxial with link 7; see docs/model.md ("Hand mount") for why the default bends it.
-        mount_angle: 1.3
+        mount_angle: -1.3
         hand_radius: 0.025    # section "Kinematic and dynamic model of the gripper"
         hand_length: 0.1      # idem
         hand_mass: 1.5433     # Table 4

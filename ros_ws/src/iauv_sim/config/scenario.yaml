@@ -30,9 +30,9 @@
       initial_depth: 5.0                # [m] below the surface
       # Arm at rest (section "Arm's reference trajectory generation and control"): stretched forward
       # (theta2 = pi/2 turns the arm from straight down to forward), the wrist leaning forward (theta6)
-      # and the hand turned down (theta7 = pi) so that the camera sees ahead and below; the same as the
+      # and the bent hand pointing ahead and down so that the camera sees the floor ahead; the same as the
       # arm controller's rest, so nothing moves at t = 0. Fingers open.
-      arm_rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 3.141592653589793]
+      arm_rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 0.0]
       fingers_rest: [0.9, -0.9, 0.9, -0.9, 0.9, -0.9]
       # The object stands on the floor "at about -0.6 m (initial depth)" ahead of the vehicle.
       # 0.45 m to the side of the path: with link 7 of 0.7 m the hand can hang upright over the object

@@ -42,7 +42,9 @@ from iauv_sim.scenario import parse_scenario, place_initial_state
 from iauv_sim.scene_markers import SceneMarkers
 from iauv_sim.sensors.camera import CameraRenderer, MarkerLayout, Scene, parse_camera_config
 from iauv_sim.sensors.measurements import Imu as ImuModel
-from iauv_sim.sensors.measurements import absolute_pressure, dvl_velocity, gps_fix, parse_sensor_configs
+from iauv_sim.sensors.measurements import (
+    ImuKinematics, absolute_pressure, dvl_velocity, gps_fix, parse_sensor_configs, strapdown_means,
+)
 from iauv_sim.sensors.schedule import RateSchedule
 
 COMMAND_TOPICS = ("thrusters/command", "arm/command", "gripper/command")
@@ -77,6 +79,7 @@ class Simulator(Node):
         sensors = settings["sensors"]
         self.gps_config, self.pressure_config, imu_config, self.dvl_config = parse_sensor_configs(sensors)
         self.imu = ImuModel(imu_config)
+        self.imu_previous: ImuKinematics | None = None
         self.imu_covariances = tuple(
             [float(v) for v in np.diag([sigma**2] * 3).ravel()]
             for sigma in (imu_config.orientation_sigma, imu_config.gyro_sigma, imu_config.accel_sigma)
@@ -185,6 +188,10 @@ class Simulator(Node):
     def time_ns(self) -> int:
         return round(self.model.time * 1e9)
 
+    def imu_kinematics(self) -> ImuKinematics:
+        placement = self.model.frame_placement("imu_link")
+        return ImuKinematics(self.model.time, placement[:3, :3], self.model.frame_velocity("imu_link")[:3])
+
     def publish_tick_sensors(self, now: int) -> None:
         """Everything of the tick except joint_states."""
         model, due = self.model, {name: s.due(self.model.time) for name, s in self.schedules.items()}
@@ -192,9 +199,14 @@ class Simulator(Node):
         vehicle = model.vehicle_state()
         rotation = msgs.quaternion_to_matrix(vehicle.orientation)
         if due["imu"]:
-            acceleration, _ = model.vehicle_acceleration()
-            specific_force = acceleration + rotation.T @ np.array([0.0, 0.0, self.gravity])
-            sample = self.imu.sample(vehicle.orientation, vehicle.angular_velocity, specific_force, self.rng)
+            kinematics = self.imu_kinematics()
+            if self.imu_previous is None:  # the first sample: instantaneous values
+                acceleration, _ = model.vehicle_acceleration()
+                rate, specific_force = vehicle.angular_velocity, acceleration + rotation.T @ np.array([0.0, 0.0, self.gravity])
+            else:
+                rate, specific_force = strapdown_means(self.imu_previous, kinematics, self.gravity)
+            self.imu_previous = kinematics
+            sample = self.imu.sample(vehicle.orientation, rate, specific_force, self.rng)
             message = Imu()
             message.header.stamp, message.header.frame_id = msgs.stamp(now), "imu_link"
             message.orientation = msgs.quaternion(sample.orientation)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
@@ -101,10 +102,36 @@ class ImuConfig:
 
 
 @dataclass(frozen=True)
+class ImuKinematics:
+    """The IMU's frame at one instant: what the strapdown increments are taken between."""
+
+    time: float  # [s]
+    rotation: Array  # imu_link -> world
+    velocity: Array  # world velocity of the IMU's origin [m/s]
+
+
+def strapdown_means(start: ImuKinematics, end: ImuKinematics, gravity: float) -> tuple[Array, Array]:
+    """The true mean angular rate [rad/s] and mean specific force [m/s^2], both in imu_link, over one
+    output period [start.time, end.time]: what an IMU that integrates at a high internal rate and
+    outputs increments (the Xsens MTi's strapdown integration, dq and dv per output period) reports.
+    The rate is the constant one that turns start.rotation into end.rotation; the specific force is the
+    velocity increment plus gravity [m/s^2, z up], in the frame at the interval's middle attitude.
+    Sampling the instantaneous values at 100 Hz instead would alias the arm's reaction torques (tens of
+    Hz) into the navigation filter's prediction."""
+    dt = end.time - start.time
+    if not dt > 0.0:
+        raise ValueError("the IMU's output period must be positive")
+    increment = pin.log3(start.rotation.T @ end.rotation)
+    middle = start.rotation @ pin.exp3(0.5 * increment)
+    velocity_increment = (end.velocity - start.velocity) / dt + np.array([0.0, 0.0, gravity])
+    return increment / dt, middle.T @ velocity_increment
+
+
+@dataclass(frozen=True)
 class ImuSample:
     orientation: Array  # quaternion (x, y, z, w) of imu_link in world (ENU, REP-145)
-    angular_velocity: Array  # [rad/s] in imu_link
-    linear_acceleration: Array  # specific force [m/s^2] in imu_link (+g up at rest)
+    angular_velocity: Array  # [rad/s] in imu_link, mean over the output period
+    linear_acceleration: Array  # specific force [m/s^2] in imu_link (+g up at rest), mean over the period
 
 
 def quaternion_multiply(a: Array, b: Array) -> Array:
