@@ -7,7 +7,13 @@ a timeout. Failures end in ABORTED with the reason.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from iauv_control.grasp_targets import GraspGeometry, raised, turn_about_z, turn_for_palm
 
 PHASES = ["IDLE", "NAVIGATION", "TRACKING", "POSITIONING", "GRASPING", "LIFTING", "COMPLETED", "ABORTED"]
 IDLE, NAVIGATION, TRACKING, POSITIONING, GRASPING, LIFTING, COMPLETED, ABORTED = range(8)
@@ -18,10 +24,11 @@ class PhaseSettings:
     seen_frames: int = 2  # consecutive valid pose estimates that mean "in view"
     seen_sigma: float = 0.05  # [m] an estimate counts as seen when its position sigma is below this
     threshold_distance: float = 1.0  # [m] palm to object: the hemisphere that starts the positioning
-    lost_time: float = 3.0  # [s] without a pose estimate while tracking or positioning: lost
+    lost_time: float = 3.0  # [s] without a pose estimate while tracking: lost (later the track holds the
+    # object's pose: it rests on the floor, and the hand over it hides it from the camera)
     aligned_angle: float = 0.15  # [rad] hand axis to object axis, to start grasping
-    aligned_offset: float = 0.015  # [m] palm off the object's axis
-    aligned_height: float = 0.02  # [m] palm height error at the safety height
+    aligned_offset: float = 0.015  # [m] palm off its positioning goal, across the object's axis
+    aligned_height: float = 0.02  # [m] palm off its positioning goal, along the object's axis
     aligned_time: float = 0.3  # [s] held
     grip_fraction: float = 0.6  # of the force setpoint on every finger: grasped
     grip_time: float = 0.3  # [s] held
@@ -45,6 +52,27 @@ class Observation:
     force_setpoint: float  # [N]
     palm_to_carry: float | None  # [m]
     failure: str | None = None  # e.g. "navigation exited"
+
+
+@dataclass(frozen=True)
+class HandMeasures:
+    distance: float  # [m] palm to the object's centre of mass
+    axis_angle: float  # [rad] hand axis vs the object's axis, pointing down it
+    axis_offset: float  # [m] palm off the positioning goal, across the object's axis
+    height_error: float  # [m] palm above the positioning goal, along the object's axis
+
+
+def hand_measures(palm_in_object: pin.SE3, grasp: GraspGeometry, safety_height: float) -> HandMeasures:
+    """Where the palm is relative to the object and to the positioning goal (the planned palm, turned
+    about the object's axis to the palm's roll, raised by the safety height); object frame."""
+    p = palm_in_object.translation
+    goal = raised(turn_about_z(grasp, turn_for_palm(grasp, palm_in_object)).palm, safety_height).translation
+    return HandMeasures(
+        distance=float(np.linalg.norm(p)),
+        axis_angle=math.acos(max(-1.0, min(1.0, float(-palm_in_object.rotation[2, 0])))),
+        axis_offset=float(np.hypot(p[0] - goal[0], p[1] - goal[1])),
+        height_error=float(p[2] - goal[2]),
+    )
 
 
 class PhaseMachine:
@@ -98,7 +126,7 @@ class PhaseMachine:
         if t - self.phase_start > s.timeouts.get(name, float("inf")):
             self.abort(t, f"{name.lower()} timed out after {s.timeouts[name]:.0f} s")
             return self.phase
-        if self.phase in (TRACKING, POSITIONING) and self.last_seen is not None and t - self.last_seen > s.lost_time:
+        if self.phase == TRACKING and self.last_seen is not None and t - self.last_seen > s.lost_time:
             self.abort(t, f"object lost: no pose estimate for {s.lost_time:.0f} s")
             return self.phase
         if self.phase == NAVIGATION and self.consecutive_seen >= s.seen_frames:

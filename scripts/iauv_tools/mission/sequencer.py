@@ -9,7 +9,6 @@ It never reads ground truth.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pinocchio as pin
@@ -19,13 +18,21 @@ from rclpy.node import Node
 from sensor_msgs.msg import CameraInfo, JointState
 from std_msgs.msg import String
 
-from iauv_control.grasp_targets import GraspGeometry, grasp_geometry, turn_about_z, turn_for_palm
+from iauv_control.grasp_targets import GraspGeometry, grasp_geometry
 from iauv_control.object_track import ObjectTrack
 from iauv_control.robot_model import FINGERS, RobotModel
 from iauv_control.ros_support import LATCHED, RELIABLE, SENSOR, quaternion_of, stamp_ns, to_stamp, vector_of
 from iauv_control.tick_sync import TickSynchronizer
 from iauv_msgs.msg import GraspPlan, MissionPhase, PoseEstimateStatus
-from iauv_tools.mission.phases import GRASPING, LIFTING, PHASES, Observation, PhaseMachine, PhaseSettings
+from iauv_tools.mission.phases import (
+    GRASPING,
+    LIFTING,
+    PHASES,
+    Observation,
+    PhaseMachine,
+    PhaseSettings,
+    hand_measures,
+)
 
 
 def se3_of(position: object, orientation: object) -> pin.SE3:
@@ -123,22 +130,18 @@ class Sequencer(Node):
         world_from_base = se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation)
         palm_base = self.robot.placement_in_base(q, "palm")
         palm = world_from_base * palm_base
-        distance = angle = offset = height = None
+        measures = None
         if self.track.pose is not None:
-            in_object = self.track.pose.actInv(palm)
-            distance = float(np.linalg.norm(in_object.translation))
-            angle = math.acos(max(-1.0, min(1.0, float(-in_object.rotation[2, 0]))))
-            offset = float(np.hypot(in_object.translation[0], in_object.translation[1]))
             if self.grasp is None and self.plan is not None:
                 self.grasp = grasp_geometry(*self.plan, self.fingertip_radius, self.robot.fingers)
-            goal = turn_about_z(self.grasp, turn_for_palm(self.grasp, in_object)).palm
-            height = float(in_object.translation[2] - (goal.translation[2] + self.safety_height))
+            measures = hand_measures(self.track.pose.actInv(palm), self.grasp, self.safety_height)
         pose_valid = self.status.get(tick)
         if pose_valid:  # "seen": a pose, and a precise one
             pose_valid = self.precise.get(tick, False)
         return Observation(
-            time=tick * 1e-9, pose_valid=pose_valid, palm_to_object=distance, axis_angle=angle, axis_offset=offset,
-            height_error=height, finger_forces=tuple(self.forces[f] for f in FINGERS),
+            time=tick * 1e-9, pose_valid=pose_valid, palm_to_object=measures and measures.distance,
+            axis_angle=measures and measures.axis_angle, axis_offset=measures and measures.axis_offset,
+            height_error=measures and measures.height_error, finger_forces=tuple(self.forces[f] for f in FINGERS),
             force_setpoint=self.force_setpoint,
             palm_to_carry=float(np.linalg.norm(palm_base.translation - self.carry_position)), failure=self.failure,
         )

@@ -43,9 +43,15 @@
       # ahead and down (section "Arm's reference trajectory generation and control"); the elbow slightly
       # bent keeps the arm away from the stretched-arm singularity.
       rest: [0.25, 1.5707963267948966, 0.0, 0.3, 0.0, 0.55, 0.0]
-      # Carry (end of the lifting phase): the hand upright over the cylinder, beside and under the bow,
-      # where the 0.7 m link 7 can reach (palm position in base_link [m]).
-      carry_position: [0.4, 0.45, -0.38]
+      # Grasp station: the object's x in base_link when the hand arrives over it (the positioning is
+      # timed for it). The shoulder is at x = 0.45; with the object 0.45 m to the side the hand reaches
+      # over it for shoulder-relative x in +-0.84 m, and 0.45 m ahead of the shoulder leaves the arm
+      # well inside that range, with the rest of the range for the descent and the grip.
+      grasp_station: 0.9
+      # Carry (end of the lifting phase): the cylinder upright under the hand, beside the bow and a
+      # little ahead of it, 13 cm below the shoulder (palm position in base_link [m]); closer in, the
+      # 0.7 m link 7 cannot hold the hand upright.
+      carry_position: [0.7, 0.45, -0.38]
       # CLIK (eqs 30-31)
       clik_position_gain: 8.0     # K_p [1/s]
       clik_orientation_gain: 8.0  # K_o [1/s]
@@ -65,7 +71,7 @@
       armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
       effort_limit: [50.0, 50.0, 20.0, 40.0, 20.0, 25.0, 10.0]   # [N m], the drives' saturation
       # Trajectories (eqs 21-23): durations of the blends towards each phase's goal [s]
-      tracking_time: 2.0
+      tracking_time: 3.0
       positioning_time: 3.0
       descend_time: 2.0
       lift_time: 2.5
@@ -73,7 +79,10 @@
       abort_time: 3.0
       lift_height: 0.1            # [m] straight up before carrying
       safety_height: 0.05         # [m] the palm over the object before descending (paper: "safety distance")
-      tracking_distance: 0.6      # [m] palm to object during tracking, along the camera axis
+      # Watch point (tracking): the palm beside and below the bow, on the object's side (y is mirrored to
+      # it), near where the positioning starts, so that the camera looks ahead and down at the object
+      # and the positioning motion is short (palm in base_link [m]).
+      watch_position: [1.05, 0.35, -0.25]
 
     gripper:
       # Finger force/position regulator (eqs 24-27), in each finger's plane.

@@ -7,6 +7,8 @@ manipulability sqrt(det(J J^T)) projected on the null space of J by N_J = I - J^
 so that the secondary task never changes the end effector's velocity). A second secondary objective,
 in the same null space, keeps the joints away from their limits (the gradient of
 -sum(((q - q_mid) / (q_max - q_min))^2), Liegeois 1977), so that the redundancy does not drift into them.
+A free axis drops the rotation about it from the task (5 of 6 DOF), for goals whose roll about an axis
+does not matter (a camera's pointing, a hand over an object symmetric about that axis).
 """
 
 from __future__ import annotations
@@ -37,6 +39,14 @@ def quaternion_error(desired: Array, actual: Array) -> Array:
 def damped_inverse(jacobian: Array, damping: float) -> Array:
     """J* = J^T (J J^T + k^2 I)^-1 (eq 31)."""
     return jacobian.T @ np.linalg.inv(jacobian @ jacobian.T + damping**2 * np.eye(jacobian.shape[0]))
+
+
+def perpendicular_basis(axis: Array) -> Array:
+    """2 x 3: two orthonormal rows perpendicular to the unit vector `axis`."""
+    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    first = np.cross(axis, helper)
+    first /= np.linalg.norm(first)
+    return np.vstack([first, np.cross(axis, first)])
 
 
 def null_space_projector(jacobian: Array) -> Array:
@@ -75,13 +85,21 @@ class Clik:
             gradient[k] = (self.robot.manipulability(self.robot.with_arm(q, moved), self.frame) - base) / step
         return gradient
 
-    def velocity(self, q: Array, goal: pin.SE3, goal_twist: Array) -> tuple[Array, Array, Array]:
-        """Joint velocities of eq 30 at configuration q, and the position and orientation errors."""
+    def velocity(self, q: Array, goal: pin.SE3, goal_twist: Array,
+                 free_axis: Array | None = None) -> tuple[Array, Array, Array]:
+        """Joint velocities of eq 30 at configuration q, and the position and orientation errors.
+        With `free_axis` (a unit vector in arm_base) the rotation about it is left free: the task
+        drops that component of the angular velocity and of the orientation error (5 of 6 DOF)."""
         current = self.robot.placement(q, self.frame)
         jacobian = self.robot.arm_jacobian(q, self.frame)
         e_p = goal.translation - current.translation
         e_o = quaternion_error(goal.rotation, current.rotation)
         task = np.concatenate([goal_twist[:3] + self.gains.position * e_p, goal_twist[3:] + self.gains.orientation * e_o])
+        if free_axis is not None:
+            basis = perpendicular_basis(np.asarray(free_axis, dtype=float))
+            jacobian = np.vstack([jacobian[:3], basis @ jacobian[3:]])
+            task = np.concatenate([task[:3], basis @ task[3:]])
+            e_o = basis.T @ (basis @ e_o)
         qdot = damped_inverse(jacobian, self.gains.damping) @ task
         secondary = np.zeros(7)
         if self.gains.null_space > 0.0:
@@ -97,14 +115,16 @@ class Clik:
             qdot *= self.gains.max_joint_speed / peak
         return qdot, e_p, e_o
 
-    def step(self, q_reference: Array, goal: pin.SE3, goal_twist: Array, dt: float) -> tuple[Array, Array, Array, Array]:
+    def step(self, q_reference: Array, goal: pin.SE3, goal_twist: Array, dt: float,
+             free_axis: Array | None = None) -> tuple[Array, Array, Array, Array]:
         """One period: new arm joint references (integrated qdot, within the joint limits), qdot, e_p, e_o.
 
         Args:
             q_reference: full configuration whose arm joints are the current references [rad].
             goal: desired pose of the frame in arm_base; goal_twist: its [v; w] in arm_base axes.
             dt: period [s].
+            free_axis: an axis (arm_base) about which the rotation is left free, or None.
         """
-        qdot, e_p, e_o = self.velocity(q_reference, goal, goal_twist)
+        qdot, e_p, e_o = self.velocity(q_reference, goal, goal_twist, free_axis)
         arm = np.clip(self.robot.arm_positions(q_reference) + qdot * dt, self.lower, self.upper)
         return self.robot.with_arm(q_reference, arm), qdot, e_p, e_o

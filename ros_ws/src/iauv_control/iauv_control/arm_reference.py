@@ -1,0 +1,210 @@
+"""The arm's reference in each mission phase (section "Arm's reference trajectory generation and
+control"), through the trajectory generator (eqs 21-23) and the CLIK (eqs 30-31) on the palm frame
+(the flange, the paper's frame 7, follows through the fixed hand mount). Pure.
+
+  IDLE, NAVIGATION   rest configuration (joint space)
+  TRACKING           the palm to a watch point beside the bow, on the object's side, with the camera's
+                     axis (the hand's axis) on the line to the object's estimated centre of mass
+  POSITIONING        the hand over the object, aligned with its axis, at the safety height, timed to
+                     arrive as the object passes the grasp station (a point well inside the arm's
+                     workspace: arriving where the stretched arm only just reaches it would leave the
+                     arm folding through its elbow singularity while it follows the object)
+  GRASPING           the palm where the decoupling (eqs 28-29) of the planned contacts puts it
+In both, the hand's roll about the object's axis is left to the arm (the plan, for an object symmetric
+about its axis, turns with the hand).
+  LIFTING            straight up by the lift height, then to the carry pose under the bow
+  COMPLETED          hold; ABORTED: back to rest (joint space)
+
+Goals tied to the object move with the vehicle (the object rests in world), and their motion is fed
+forward. Poses are in arm_base (D-H frame <0>) unless named otherwise.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from iauv_control.clik import Clik
+from iauv_control.grasp_targets import GraspGeometry, raised, turn_about_z, turn_for_palm
+from iauv_control.object_track import relative_twist_of_fixed_point
+from iauv_control.robot_model import RobotModel
+from iauv_control.trajectory import PoseTrajectory, blend
+
+Array = NDArray[np.float64]
+IDLE, NAVIGATION, TRACKING, POSITIONING, GRASPING, LIFTING, COMPLETED, ABORTED = range(8)
+JOINT_SPACE = (IDLE, NAVIGATION, ABORTED)
+
+
+@dataclass(frozen=True)
+class ArmMotion:
+    rest: Array  # rest joint angles [rad]
+    watch_position: Array  # palm in base_link while tracking [m]; y is taken on the object's side
+    carry_position: Array  # palm in base_link at the end of the carry [m]
+    grasp_station: float  # [m] base_link x of the object when the hand should arrive over it
+    tracking_time: float  # blend durations [s]
+    positioning_time: float  # the shortest positioning [s]
+    descend_time: float
+    lift_time: float
+    carry_time: float
+    abort_time: float
+    lift_height: float  # [m] straight up before carrying
+    safety_height: float  # [m] palm over its grasp pose while positioning
+
+
+@dataclass(frozen=True)
+class ArmTarget:
+    q: Array  # full configuration with the arm's joint references [rad]
+    qdot: Array  # arm joint velocity references [rad/s]
+    flange: pin.SE3  # the flange's reference pose (arm_base)
+    flange_twist: Array  # its [v; w] (arm_base axes) [m/s, rad/s]
+
+
+def looking_along(axis: Array, current: Array) -> Array:
+    """A palm rotation whose x axis is `axis`, with the y axis as close as possible to the current one."""
+    x = axis / np.linalg.norm(axis)
+    y = current[:, 1] - x * (current[:, 1] @ x)
+    if np.linalg.norm(y) < 1e-6:
+        y = current[:, 2] - x * (current[:, 2] @ x)
+    y /= np.linalg.norm(y)
+    return np.column_stack([x, y, np.cross(x, y)])
+
+
+class ArmReference:
+    """Phase by phase, the palm's goal, the blended trajectory towards it and the CLIK's joint references."""
+
+    def __init__(self, robot: RobotModel, clik: Clik, motion: ArmMotion, period: float) -> None:
+        self.robot, self.clik, self.motion, self.period = robot, clik, motion, period
+        self.q_ref: Array | None = None
+        self.qdot_ref = np.zeros(7)
+        self.palm_twist = np.zeros(6)
+        self.trajectory: PoseTrajectory | None = None
+        self.handled: int | None = None
+        self.joint_start = np.asarray(motion.rest, dtype=float).copy()
+        self.turned: GraspGeometry | None = None
+        self.goal_fixed: pin.SE3 | None = None
+        self.lift_stage = 0
+
+    def arm_from_world(self, world_from_base: pin.SE3) -> pin.SE3:
+        return (world_from_base * self.robot.base_to_arm).inverse()
+
+    def object_goal(self, palm_in_object: pin.SE3, world_from_base: pin.SE3, base_twist: Array,
+                    world_from_object: pin.SE3) -> tuple[pin.SE3, Array]:
+        """A palm goal tied to the world-fixed object, in arm_base, and its velocity there."""
+        goal = self.arm_from_world(world_from_base) * world_from_object * palm_in_object
+        return goal, relative_twist_of_fixed_point(base_twist, self.robot.base_to_arm, goal.translation)
+
+    def watch_point(self, object_in_arm: Array) -> Array:
+        """The tracking palm position in arm_base: watch_position with its y on the object's side."""
+        base_to_arm = self.robot.base_to_arm
+        object_in_base = base_to_arm.act(object_in_arm)
+        watch = np.asarray(self.motion.watch_position, dtype=float).copy()
+        watch[1] = abs(watch[1]) * (1.0 if object_in_base[1] >= 0.0 else -1.0)
+        return base_to_arm.actInv(watch)
+
+    def positioning_time(self, world_from_base: pin.SE3, base_twist: Array, world_from_object: pin.SE3) -> float:
+        """Time until the object, coming at the vehicle's surge speed, passes the grasp station [s];
+        at least positioning_time, at most ten times it."""
+        ahead = float(world_from_base.actInv(world_from_object.translation)[0]) - self.motion.grasp_station
+        shortest = self.motion.positioning_time
+        return float(np.clip(ahead / max(float(base_twist[0]), 1e-3), shortest, 10.0 * shortest))
+
+    def free_axis(self, phase: int, world_from_base: pin.SE3, palm_ref: pin.SE3) -> Array:
+        """The axis (arm_base) about which the palm may turn freely: the camera's axis while tracking
+        (only where it points matters), else the vertical, the axis of the object standing on the floor
+        and of the cylinder carried upright. The arm has no joint about the hand's axis, so holding the
+        hand's roll too would leave it unable to follow the object as the vehicle passes it."""
+        if phase == TRACKING:
+            return palm_ref.rotation[:, 0]
+        return self.arm_from_world(world_from_base).rotation @ np.array([0.0, 0.0, 1.0])
+
+    def retarget(self, now: float, duration: float, palm: pin.SE3) -> None:
+        if self.trajectory is None:
+            self.trajectory = PoseTrajectory(palm)
+        self.trajectory.retarget(now, duration, palm, self.palm_twist)
+
+    def goal(self, now: float, phase: int, phase_start: float, world_from_base: pin.SE3, base_twist: Array,
+             palm: pin.SE3, world_from_object: pin.SE3, grasp: GraspGeometry) -> tuple[pin.SE3, Array]:
+        m = self.motion
+        arm_from_world = self.arm_from_world(world_from_base)
+        up = arm_from_world.rotation @ np.array([0.0, 0.0, 1.0])
+        fresh = self.handled != phase
+        if phase == TRACKING:
+            if fresh:
+                self.retarget(now, m.tracking_time, palm)
+            target = arm_from_world.act(world_from_object.translation)
+            watch = self.watch_point(target)
+            return pin.SE3(looking_along(target - watch, palm.rotation), watch), np.zeros(6)
+        if phase == POSITIONING:
+            # The object is symmetric about its axis: until the fingers close, the planned grasp turns
+            # about it with the hand, so the hand's roll is left to the arm's redundancy.
+            palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
+            self.turned = turn_about_z(grasp, turn_for_palm(grasp, palm_in_object))
+            if fresh:
+                self.retarget(now, self.positioning_time(world_from_base, base_twist, world_from_object), palm)
+            return self.object_goal(raised(self.turned.palm, m.safety_height), world_from_base, base_twist,
+                                    world_from_object)
+        if phase == GRASPING:
+            # Still free: the arm has no joint about the hand's axis, so following the object as the
+            # vehicle passes it turns the hand about the object's axis; the closed hand turns the
+            # object with it (it spins on the floor about its axis).
+            palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
+            self.turned = turn_about_z(grasp, turn_for_palm(grasp, palm_in_object))
+            if fresh:
+                self.retarget(now, m.descend_time, palm)
+            return self.object_goal(self.turned.palm, world_from_base, base_twist, world_from_object)
+        if phase == LIFTING:
+            if fresh:
+                self.lift_stage = 0
+                self.retarget(now, m.lift_time, palm)
+                self.goal_fixed = pin.SE3(palm.rotation, palm.translation + m.lift_height * up)
+            if self.lift_stage == 0 and now - phase_start >= m.lift_time:
+                self.lift_stage = 1
+                self.retarget(now, m.carry_time, palm)
+                carry = self.robot.base_to_arm.actInv(np.asarray(m.carry_position, dtype=float))
+                self.goal_fixed = pin.SE3(looking_along(-up, palm.rotation), carry)
+            return self.goal_fixed, np.zeros(6)
+        if fresh:  # COMPLETED: hold where the lift ended
+            self.retarget(now, 0.5, palm)
+            self.goal_fixed = palm
+        return self.goal_fixed, np.zeros(6)
+
+    def joint_space(self, now: float, phase: int, phase_start: float, q_measured: Array) -> None:
+        if self.handled != phase:
+            self.joint_start = self.robot.arm_positions(self.q_ref) if self.handled is not None else self.motion.rest
+            self.trajectory = None
+        lam, lam_rate = blend(now - phase_start, self.motion.abort_time)
+        rest = np.asarray(self.motion.rest, dtype=float)
+        self.qdot_ref = lam_rate * (self.joint_start - rest)
+        self.q_ref = self.robot.with_arm(q_measured, lam * self.joint_start + (1.0 - lam) * rest)
+
+    def update(self, now: float, phase: int, phase_start: float, q_measured: Array, world_from_base: pin.SE3,
+               base_twist: Array, world_from_object: pin.SE3 | None, grasp: GraspGeometry | None) -> ArmTarget:
+        """The references of one control period.
+
+        Args:
+            now, phase_start: [s]; phase: MissionPhase value.
+            q_measured: full configuration from the encoders [rad].
+            world_from_base: the vehicle's pose estimate; base_twist: its [v; w] in base_link [m/s, rad/s].
+            world_from_object: the object's estimated pose (None: not seen yet); grasp: the planned grasp.
+        """
+        if self.q_ref is None:
+            self.q_ref = q_measured.copy()
+        if phase in JOINT_SPACE or world_from_object is None or grasp is None:
+            self.joint_space(now, phase, phase_start, q_measured)
+            self.palm_twist = np.zeros(6)
+            flange, flange_twist = self.robot.placement(self.q_ref, "arm_flange"), np.zeros(6)
+        else:
+            palm = self.robot.placement(self.q_ref, "palm")
+            goal, goal_twist = self.goal(now, phase, phase_start, world_from_base, base_twist, palm,
+                                         world_from_object, grasp)
+            palm_ref, self.palm_twist = self.trajectory.sample(now, goal, goal_twist)
+            self.q_ref, self.qdot_ref, _, _ = self.clik.step(self.q_ref, palm_ref, self.palm_twist, self.period,
+                                                              self.free_axis(phase, world_from_base, palm_ref))
+            flange = palm_ref * self.robot.flange_to_palm.inverse()
+            lever = flange.translation - palm_ref.translation
+            flange_twist = np.concatenate([self.palm_twist[:3] + np.cross(self.palm_twist[3:], lever), self.palm_twist[3:]])
+        self.handled = phase
+        return ArmTarget(self.q_ref.copy(), self.qdot_ref.copy(), flange, flange_twist)

@@ -1,0 +1,127 @@
+"""A kinematic rehearsal of the mission: the vehicle on its speed profile, the arm exactly on its joint
+references, the object where it is, perfect estimates. It runs the real arm reference (trajectories
+and CLIK) and the real phase machine, so it tests the motion design (reach, timing, joint limits,
+camera view) apart from the dynamics, in a second. The fingers are not simulated: a grip counts as
+made `grip_delay` seconds after the grasping phase starts, and the object is seen when in the field of
+view within `max_range` (5 mm markers cover a few pixels at 1.7 m: the detection range of the real run)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from iauv_control.arm_controller_node import arm_motion
+from iauv_control.arm_reference import ArmReference
+from iauv_control.clik import Clik, ClikGains
+from iauv_control.grasp_targets import grasp_geometry
+from iauv_control.robot_model import RobotModel
+from iauv_control.ros_support import load_defaults
+from iauv_control.trajectory import SpeedProfile
+from iauv_perception.grasp_planner import PlannerConfig, plan_grasp
+from iauv_perception.surfaces import cylinder
+from iauv_tools.mission.phases import (
+    ABORTED,
+    COMPLETED,
+    GRASPING,
+    PHASES,
+    Observation,
+    PhaseMachine,
+    PhaseSettings,
+    hand_measures,
+)
+from tests.support.physics import make_model
+
+
+@dataclass
+class Rehearsal:
+    phases: list[tuple[float, str, str]]
+    final_phase: str
+    clik_error: dict[str, float]  # largest |flange reference - FK(q_ref)| per phase [m]
+    limit_margin: float  # smallest distance of a joint reference from its limit [rad]
+    seen_until: float | None  # last time the object was in the camera's field of view [s]
+    object_at_grasp: float | None = None  # object x minus shoulder x when grasping starts [m]
+    samples: list[dict] = field(default_factory=list)
+
+
+def in_view(camera: pin.SE3, point: np.ndarray, horizontal_fov: float, aspect: float, max_range: float) -> bool:
+    """The point in the field of view, at a range where the markers are big enough to be found."""
+    p = camera.actInv(point)
+    if not 0.05 < p[2] or np.linalg.norm(p) > max_range:
+        return False
+    half_w = math.tan(0.5 * horizontal_fov)
+    return abs(p[0] / p[2]) <= half_w and abs(p[1] / p[2]) <= half_w * aspect
+
+
+def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: dict | None = None,
+             object_xy: tuple[float, float] = (3.0, 0.45), object_z: float = -0.6, duration: float = 40.0,
+             grip_delay: float = 2.6, period: float = 0.01, max_range: float = 1.7) -> Rehearsal:
+    control = load_defaults("iauv_control", "control")
+    a = {**control["arm"], **(arm_overrides or {})}
+    robot = RobotModel(make_model().description.urdf)
+    gains = ClikGains(float(a["clik_position_gain"]), float(a["clik_orientation_gain"]), float(a["clik_damping"]),
+                      float(a["null_space_gain"]), float(a["max_joint_speed"]), float(a["joint_limit_gain"]))
+    motion = arm_motion(a)
+    reference = ArmReference(robot, Clik(robot, gains, "palm"), motion, period)
+    obj = load_defaults("iauv_sim", "object")["object"]
+    surface = cylinder(float(obj["radius"]), float(obj["length"]))
+    planner = load_defaults("iauv_perception", "perception")["planner"]
+    plan = plan_grasp(surface, np.asarray(planner["initial_candidates"], float).reshape(3, 3), config=PlannerConfig())
+    grasp = grasp_geometry(plan.positions, plan.normals, float(control["gripper"]["fingertip_radius"]), robot.fingers)
+    settings = PhaseSettings(**{k: v for k, v in (phase_overrides or {}).items()})
+    machine = PhaseMachine(settings)
+    profile = SpeedProfile(speed, float(control["reference"]["acceleration_time"]),
+                           float(control["reference"]["jerk_fraction"]))
+    world_from_object = pin.SE3(np.eye(3), np.array([object_xy[0], object_xy[1], object_z]))
+    q = robot.configuration({f"arm_joint_{k + 1}": v for k, v in enumerate(motion.rest)})
+    camera_info = load_defaults("iauv_sim", "scenario")["sensors"]["camera"]
+    fov, aspect = float(camera_info["horizontal_fov"]), float(camera_info["height"]) / float(camera_info["width"])
+    arm = [robot.q_index[f"arm_joint_{k}"] for k in range(1, 8)]
+    lower, upper = robot.lower[arm], robot.upper[arm]
+    errors: dict[str, float] = {}
+    margin, seen_until, at_grasp = float("inf"), None, None
+    samples = []
+    machine.start(0.0)
+    profile.start(0.0)
+    seen_object = False
+    for k in range(int(duration / period) + 1):
+        now = k * period
+        distance, surge, _ = profile.sample(now)
+        world_from_base = pin.SE3(np.eye(3), np.array([distance, 0.0, 0.0]))
+        twist = np.array([surge, 0.0, 0.0, 0.0, 0.0, 0.0])
+        phase = machine.phase
+        target = reference.update(now, phase, machine.phase_start, q, world_from_base, twist,
+                                  world_from_object if seen_object else None, grasp)
+        q = target.q
+        flange = robot.placement(q, "arm_flange")
+        name = PHASES[phase]
+        errors[name] = max(errors.get(name, 0.0), float(np.linalg.norm(flange.translation - target.flange.translation)))
+        margin = min(margin, float(np.min(np.minimum(robot.arm_positions(q) - lower, upper - robot.arm_positions(q)))))
+        camera = world_from_base * robot.placement_in_base(q, "camera_optical")
+        visible = in_view(camera, world_from_object.translation, fov, aspect, max_range)
+        if visible:
+            seen_until = now
+        palm_base = robot.placement_in_base(q, "palm")
+        palm_in_object = world_from_object.actInv(world_from_base * palm_base)
+        measures = hand_measures(palm_in_object, grasp, motion.safety_height)
+        gripped = phase == GRASPING and now - machine.phase_start >= grip_delay
+        frame = k % 10 == 0
+        observation = Observation(
+            time=now, pose_valid=visible if frame else None, palm_to_object=measures.distance,
+            axis_angle=measures.axis_angle, axis_offset=measures.axis_offset, height_error=measures.height_error,
+            finger_forces=(10.0, 10.0, 10.0) if gripped or phase > GRASPING else (0.0, 0.0, 0.0), force_setpoint=10.0,
+            palm_to_carry=float(np.linalg.norm(palm_base.translation - motion.carry_position)),
+        )
+        seen_object = seen_object or (frame and visible)
+        machine.step(observation)
+        if machine.phase == GRASPING and at_grasp is None:
+            at_grasp = float(world_from_object.translation[0] - (world_from_base * robot.base_to_arm).translation[0])
+        if frame:
+            samples.append({"time": now, "phase": PHASES[machine.phase], "q": robot.arm_positions(q).tolist(),
+                            "palm": (world_from_base * palm_base).translation.tolist(), "visible": visible, "measures": measures,
+                            "clik_error": float(np.linalg.norm(flange.translation - target.flange.translation))})
+        if machine.phase in (COMPLETED, ABORTED):
+            break
+    return Rehearsal(machine.history, PHASES[machine.phase], errors, margin, seen_until, at_grasp, samples)
