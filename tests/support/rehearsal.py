@@ -2,7 +2,8 @@
 references, the object where it is, perfect estimates. It runs the real arm reference (trajectories
 and CLIK) and the real phase machine, so it tests the motion design (reach, timing, joint limits,
 camera view) apart from the dynamics, in a second. The fingers are not simulated: a grip counts as
-made `grip_delay` seconds after the grasping phase starts, and the object is seen when in the field of
+made `grip_delay` seconds after the grasping phase starts (by default when the fingers have closed and
+squeezed), and the object is seen when in the field of
 view within `max_range` (5 mm markers cover a few pixels at 1.7 m: the detection range of the real run)."""
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ class Rehearsal:
     limit_margin: float  # smallest distance of a joint reference from its limit [rad]
     seen_until: float | None  # last time the object was in the camera's field of view [s]
     object_at_grasp: float | None = None  # object x minus shoulder x when grasping starts [m]
+    grasp_offset: float = 0.0  # largest horizontal distance of the palm from its grasp pose while grasping [m]
     samples: list[dict] = field(default_factory=list)
 
 
@@ -57,8 +59,11 @@ def in_view(camera: pin.SE3, point: np.ndarray, horizontal_fov: float, aspect: f
 
 def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: dict | None = None,
              object_xy: tuple[float, float] = (3.0, 0.45), object_z: float = -0.6, duration: float = 40.0,
-             grip_delay: float = 2.6, period: float = 0.01, max_range: float = 1.7) -> Rehearsal:
+             grip_delay: float | None = None, period: float = 0.01, max_range: float = 1.7) -> Rehearsal:
     control = load_defaults("iauv_control", "control")
+    if grip_delay is None:  # the fingers close from close_delay for close_time, then squeeze
+        g = control["gripper"]
+        grip_delay = float(g["close_delay"]) + float(g["close_time"]) + float(g["squeeze_time"])
     a = {**control["arm"], **(arm_overrides or {})}
     robot = RobotModel(make_model().description.urdf)
     gains = ClikGains(float(a["clik_position_gain"]), float(a["clik_orientation_gain"]), float(a["clik_damping"]),
@@ -81,7 +86,7 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
     arm = [robot.q_index[f"arm_joint_{k}"] for k in range(1, 8)]
     lower, upper = robot.lower[arm], robot.upper[arm]
     errors: dict[str, float] = {}
-    margin, seen_until, at_grasp = float("inf"), None, None
+    margin, seen_until, at_grasp, grasp_offset = float("inf"), None, None, 0.0
     samples = []
     machine.start(0.0)
     profile.start(0.0)
@@ -107,6 +112,9 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
         palm_in_object = world_from_object.actInv(world_from_base * palm_base)
         measures = hand_measures(palm_in_object, grasp, motion.safety_height)
         gripped = phase == GRASPING and now - machine.phase_start >= grip_delay
+        if phase == GRASPING and reference.turned is not None:
+            offset = palm_in_object.translation - reference.turned.palm.translation
+            grasp_offset = max(grasp_offset, float(np.hypot(offset[0], offset[1])))
         frame = k % 10 == 0
         observation = Observation(
             time=now, pose_valid=visible if frame else None, palm_to_object=measures.distance,
@@ -124,4 +132,4 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
                             "clik_error": float(np.linalg.norm(flange.translation - target.flange.translation))})
         if machine.phase in (COMPLETED, ABORTED):
             break
-    return Rehearsal(machine.history, PHASES[machine.phase], errors, margin, seen_until, at_grasp, samples)
+    return Rehearsal(machine.history, PHASES[machine.phase], errors, margin, seen_until, at_grasp, grasp_offset, samples)

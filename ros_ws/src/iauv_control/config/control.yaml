@@ -48,10 +48,11 @@
       # over it for shoulder-relative x in +-0.84 m, and 0.45 m ahead of the shoulder leaves the arm
       # well inside that range, with the rest of the range for the descent and the grip.
       grasp_station: 0.9
-      # Carry (end of the lifting phase): the cylinder upright under the hand, beside the bow and a
-      # little ahead of it, 13 cm below the shoulder (palm position in base_link [m]); closer in, the
-      # 0.7 m link 7 cannot hold the hand upright.
-      carry_position: [0.7, 0.45, -0.38]
+      # Carry (end of the lifting phase): the cylinder upright under the hand, beside the bow, 20 cm
+      # behind the shoulder and 13 cm below it (palm position in base_link [m]), where the lift ends at
+      # 0.25 m/s; a carry pose ahead of the shoulder drives the wrist into its limit on the way
+      # (tests/support/rehearsal.py measures it).
+      carry_position: [0.25, 0.5, -0.38]
       # CLIK (eqs 30-31)
       clik_position_gain: 8.0     # K_p [1/s]
       clik_orientation_gain: 8.0  # K_o [1/s]
@@ -65,8 +66,16 @@
       # drives' torque rate limits (measured at rest: joint 6 std 0.026 rad at 2 Hz, 0.15 rad at 3 Hz;
       # 0.003 rad at 1.5 Hz).
       joint_bandwidth: 1.5        # [Hz]
+      # Beyond eq 32: feed the reference's inertial torque M(q) qddot_r forward (M from the URDF, in air;
+      # the links' added mass makes the true inertia larger). Without it the PIDs lag 2-4 cm at the palm
+      # while the hand follows the object past the vehicle at 0.25 m/s.
+      inertia_feedforward: true
       joint_damping_ratio: 0.8
-      joint_integral_ratio: 0.25  # ki = kp w * ratio
+      joint_integral_ratio: 0.25  # ki = kp w * ratio (0.5 made the roll joints ring at 0.8 Hz with the object in hand)
+      # The gains assume at least this inertia [kg m^2]: the wrist roll moves only 0.07 kg m^2 but holds
+      # the grasped object's 7.9 N weight 0.1-0.15 m off its axis (1 N m); at its own inertia it would
+      # sag 0.2 rad, and it oscillated at 0.4 Hz with the object in the hand.
+      joint_inertia_floor: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3]
       joint_integral_limit: 30.0  # [N m]
       armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
       effort_limit: [50.0, 50.0, 20.0, 40.0, 20.0, 25.0, 10.0]   # [N m], the drives' saturation
@@ -74,7 +83,7 @@
       tracking_time: 3.0
       positioning_time: 3.0
       descend_time: 2.0
-      lift_time: 2.5
+      lift_time: 1.5
       carry_time: 4.0
       abort_time: 3.0
       lift_height: 0.1            # [m] straight up before carrying
@@ -93,6 +102,12 @@
       force_integral: 6.0         # K_if [1/s]
       force_setpoint: 10.0        # f_d [N]: 3 x 0.5 x 10 N = 15 N of static friction against the 7.9 N object
       force_limit: 20.0           # [N]: never commanded beyond (not to damage the object)
+      # Until all three fingers touch, each presses only this hard: less than the floor's friction on the
+      # object (0.5 x its 7.9 N weight in water), so the first finger to arrive does not push it away.
+      touch_force: 1.0            # [N]
+      squeeze_time: 0.5           # [s] from touch_force to force_setpoint once all three touch
+      reach_beyond: 0.01          # [m] the closing targets lie this far past the planned contacts (the
+                                  # palm's tracking error while the vehicle passes is ~5 mm)
       contact_threshold: 0.5      # [N] sensed force that means contact
       torque_limit: 2.0           # [N m], the finger drives' saturation
       armature: 6.5e-4            # [kg m^2] the finger drives' reflected rotor inertia

@@ -77,7 +77,10 @@ class ArmControllerNode(Node):
                                     float(a["joint_limit_gain"]))
         self.pid = JointPid(JointPidGains(float(a["joint_bandwidth"]), float(a["joint_damping_ratio"]),
                                           float(a["joint_integral_ratio"]), float(a["joint_integral_limit"]),
-                                          float(a["armature"])), np.asarray(a["effort_limit"], dtype=float), self.period)
+                                          float(a["armature"]), tuple(float(v) for v in a["joint_inertia_floor"])),
+                           np.asarray(a["effort_limit"], dtype=float), self.period)
+        self.inertia_feedforward = bool(a["inertia_feedforward"])
+        self.last_qdot_ref: np.ndarray | None = None
         self.sync = TickSynchronizer(["navigation"] + (["phase"] if bool(p["wait_for_phase"]) else []))
         self.robot: RobotModel | None = None
         self.reference: ArmReference | None = None
@@ -174,9 +177,13 @@ class ArmControllerNode(Node):
         target = self.reference.update(
             tick * 1e-9, self.phase, self.phase_start, q, se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation),
             np.concatenate([vector_of(t.linear), vector_of(t.angular)]), self.track.pose, self.grasp)
-        inertia = np.diag(self.robot.mass_matrix(q))[self.robot.arm_v]
+        mass = self.robot.mass_matrix(q)[np.ix_(self.robot.arm_v, self.robot.arm_v)]
+        feedforward = None
+        if self.inertia_feedforward and self.last_qdot_ref is not None:
+            feedforward = (mass + np.eye(7) * self.pid.gains.armature) @ ((target.qdot - self.last_qdot_ref) / self.period)
+        self.last_qdot_ref = target.qdot
         error = self.robot.arm_positions(target.q) - self.robot.arm_positions(q)
-        effort = self.pid.effort(inertia, error, target.qdot - qdot)
+        effort = self.pid.effort(np.diag(mass), error, target.qdot - qdot, feedforward)
         command = JointState(name=list(ARM_JOINTS), effort=[float(e) for e in effort])
         command.header.stamp = to_stamp(tick)
         self.command_pub.publish(command)

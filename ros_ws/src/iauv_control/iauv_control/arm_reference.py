@@ -12,7 +12,8 @@ control"), through the trajectory generator (eqs 21-23) and the CLIK (eqs 30-31)
   GRASPING           the palm where the decoupling (eqs 28-29) of the planned contacts puts it
 In both, the hand's roll about the object's axis is left to the arm (the plan, for an object symmetric
 about its axis, turns with the hand).
-  LIFTING            straight up by the lift height, then to the carry pose under the bow
+  LIFTING            straight up by the lift height over the object's place, then to the carry pose
+                     beside the bow
   COMPLETED          hold; ABORTED: back to rest (joint space)
 
 Goals tied to the object move with the vehicle (the object rests in world), and their motion is fed
@@ -90,12 +91,6 @@ class ArmReference:
     def arm_from_world(self, world_from_base: pin.SE3) -> pin.SE3:
         return (world_from_base * self.robot.base_to_arm).inverse()
 
-    def object_goal(self, palm_in_object: pin.SE3, world_from_base: pin.SE3, base_twist: Array,
-                    world_from_object: pin.SE3) -> tuple[pin.SE3, Array]:
-        """A palm goal tied to the world-fixed object, in arm_base, and its velocity there."""
-        goal = self.arm_from_world(world_from_base) * world_from_object * palm_in_object
-        return goal, relative_twist_of_fixed_point(base_twist, self.robot.base_to_arm, goal.translation)
-
     def watch_point(self, object_in_arm: Array) -> Array:
         """The tracking palm position in arm_base: watch_position with its y on the object's side."""
         base_to_arm = self.robot.base_to_arm
@@ -120,56 +115,93 @@ class ArmReference:
             return palm_ref.rotation[:, 0]
         return self.arm_from_world(world_from_base).rotation @ np.array([0.0, 0.0, 1.0])
 
-    def retarget(self, now: float, duration: float, palm: pin.SE3) -> None:
-        if self.trajectory is None:
-            self.trajectory = PoseTrajectory(palm)
-        self.trajectory.retarget(now, duration, palm, self.palm_twist)
+    def frame(self, in_object: bool, world_from_base: pin.SE3, base_twist: Array,
+              world_from_object: pin.SE3) -> tuple[pin.SE3, Array, Array]:
+        """The frame a trajectory runs in, as arm_base sees it: its placement, the angular velocity
+        [rad/s] of the frame and the velocity [m/s] of its origin, both in arm_base axes. The object's
+        frame rests in world, so in arm_base it moves with the vehicle; arm_base itself is still."""
+        if not in_object:
+            return pin.SE3.Identity(), np.zeros(3), np.zeros(3)
+        placement = self.arm_from_world(world_from_base) * world_from_object
+        twist = relative_twist_of_fixed_point(base_twist, self.robot.base_to_arm, placement.translation)
+        return placement, twist[3:], twist[:3]
+
+    @staticmethod
+    def point_velocity(point: Array, origin: Array, omega: Array, origin_velocity: Array) -> Array:
+        return origin_velocity + np.cross(omega, point - origin)
+
+    def follow(self, now: float, goal: pin.SE3, in_object: bool, retarget: float | None, world_from_base: pin.SE3,
+               base_twist: Array, world_from_object: pin.SE3) -> pin.SE3:
+        """The palm's reference (arm_base) on the trajectory towards `goal`, a pose fixed in its frame
+        (the object's or arm_base); sets palm_twist. The blend of eqs 21-23 runs in the goal's frame, so
+        that a goal on the object is reached on time however fast the vehicle passes it (blending
+        towards a goal that moves in arm_base would lag behind it by the distance it moved)."""
+        placement, omega, origin_velocity = self.frame(in_object, world_from_base, base_twist, world_from_object)
+        origin = placement.translation
+        if retarget is not None:
+            palm = self.robot.placement(self.q_ref, "palm")
+            relative = np.concatenate([
+                self.palm_twist[:3] - self.point_velocity(palm.translation, origin, omega, origin_velocity),
+                self.palm_twist[3:] - omega,
+            ])
+            start = placement.actInv(palm)
+            rotation = placement.rotation.T
+            if self.trajectory is None:
+                self.trajectory = PoseTrajectory(start)
+            self.trajectory.retarget(now, retarget, start, np.concatenate([rotation @ relative[:3], rotation @ relative[3:]]))
+        pose, twist = self.trajectory.sample(now, goal, np.zeros(6))
+        palm_ref = placement * pose
+        self.palm_twist = np.concatenate([
+            placement.rotation @ twist[:3] + self.point_velocity(palm_ref.translation, origin, omega, origin_velocity),
+            placement.rotation @ twist[3:] + omega,
+        ])
+        return palm_ref
 
     def goal(self, now: float, phase: int, phase_start: float, world_from_base: pin.SE3, base_twist: Array,
-             palm: pin.SE3, world_from_object: pin.SE3, grasp: GraspGeometry) -> tuple[pin.SE3, Array]:
+             palm: pin.SE3, world_from_object: pin.SE3, grasp: GraspGeometry) -> tuple[pin.SE3, bool, float | None]:
+        """This period's goal of the palm: the pose, whether it is in the object's frame (else in
+        arm_base), and the duration of a new blend towards it when one starts now."""
         m = self.motion
         arm_from_world = self.arm_from_world(world_from_base)
         up = arm_from_world.rotation @ np.array([0.0, 0.0, 1.0])
         fresh = self.handled != phase
         if phase == TRACKING:
-            if fresh:
-                self.retarget(now, m.tracking_time, palm)
             target = arm_from_world.act(world_from_object.translation)
             watch = self.watch_point(target)
-            return pin.SE3(looking_along(target - watch, palm.rotation), watch), np.zeros(6)
-        if phase == POSITIONING:
-            # The object is symmetric about its axis: until the fingers close, the planned grasp turns
-            # about it with the hand, so the hand's roll is left to the arm's redundancy.
+            return pin.SE3(looking_along(target - watch, palm.rotation), watch), False, m.tracking_time if fresh else None
+        if phase in (POSITIONING, GRASPING):
+            # The object is symmetric about its axis and the arm has no joint about the hand's axis:
+            # following the object as the vehicle passes it turns the hand about the object's axis, so
+            # the planned grasp turns with the hand (and the closed hand turns the object with it,
+            # spinning it on the floor about its axis).
             palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
             self.turned = turn_about_z(grasp, turn_for_palm(grasp, palm_in_object))
-            if fresh:
-                self.retarget(now, self.positioning_time(world_from_base, base_twist, world_from_object), palm)
-            return self.object_goal(raised(self.turned.palm, m.safety_height), world_from_base, base_twist,
-                                    world_from_object)
-        if phase == GRASPING:
-            # Still free: the arm has no joint about the hand's axis, so following the object as the
-            # vehicle passes it turns the hand about the object's axis; the closed hand turns the
-            # object with it (it spins on the floor about its axis).
-            palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
-            self.turned = turn_about_z(grasp, turn_for_palm(grasp, palm_in_object))
-            if fresh:
-                self.retarget(now, m.descend_time, palm)
-            return self.object_goal(self.turned.palm, world_from_base, base_twist, world_from_object)
+            if phase == POSITIONING:
+                duration = self.positioning_time(world_from_base, base_twist, world_from_object) if fresh else None
+                return raised(self.turned.palm, m.safety_height), True, duration
+            return self.turned.palm, True, m.descend_time if fresh else None
         if phase == LIFTING:
+            # First straight up where the object lay (in the world, not with the vehicle: dragging the
+            # object along the floor would load the grip with the floor's friction), then to the carry
+            # pose, which accelerates the lifted object to the vehicle's speed.
             if fresh:
                 self.lift_stage = 0
-                self.retarget(now, m.lift_time, palm)
-                self.goal_fixed = pin.SE3(palm.rotation, palm.translation + m.lift_height * up)
-            if self.lift_stage == 0 and now - phase_start >= m.lift_time:
+                palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
+                self.goal_fixed = pin.SE3(palm_in_object.rotation,
+                                          palm_in_object.translation + np.array([0.0, 0.0, m.lift_height]))
+                return self.goal_fixed, True, m.lift_time
+            if self.lift_stage == 0 and now - phase_start < m.lift_time:
+                return self.goal_fixed, True, None
+            duration = None
+            if self.lift_stage == 0:
                 self.lift_stage = 1
-                self.retarget(now, m.carry_time, palm)
                 carry = self.robot.base_to_arm.actInv(np.asarray(m.carry_position, dtype=float))
                 self.goal_fixed = pin.SE3(looking_along(-up, palm.rotation), carry)
-            return self.goal_fixed, np.zeros(6)
+                duration = m.carry_time
+            return self.goal_fixed, False, duration
         if fresh:  # COMPLETED: hold where the lift ended
-            self.retarget(now, 0.5, palm)
             self.goal_fixed = palm
-        return self.goal_fixed, np.zeros(6)
+        return self.goal_fixed, False, 0.5 if fresh else None
 
     def joint_space(self, now: float, phase: int, phase_start: float, q_measured: Array) -> None:
         if self.handled != phase:
@@ -197,10 +229,12 @@ class ArmReference:
             self.palm_twist = np.zeros(6)
             flange, flange_twist = self.robot.placement(self.q_ref, "arm_flange"), np.zeros(6)
         else:
+            if self.trajectory is None:  # the first period in Cartesian space starts a blend
+                self.handled = None
             palm = self.robot.placement(self.q_ref, "palm")
-            goal, goal_twist = self.goal(now, phase, phase_start, world_from_base, base_twist, palm,
-                                         world_from_object, grasp)
-            palm_ref, self.palm_twist = self.trajectory.sample(now, goal, goal_twist)
+            goal, in_object, retarget = self.goal(now, phase, phase_start, world_from_base, base_twist, palm,
+                                                  world_from_object, grasp)
+            palm_ref = self.follow(now, goal, in_object, retarget, world_from_base, base_twist, world_from_object)
             self.q_ref, self.qdot_ref, _, _ = self.clik.step(self.q_ref, palm_ref, self.palm_twist, self.period,
                                                               self.free_axis(phase, world_from_base, palm_ref))
             flange = palm_ref * self.robot.flange_to_palm.inverse()

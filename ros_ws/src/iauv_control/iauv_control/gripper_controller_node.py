@@ -5,7 +5,9 @@ Fingertip references, in each finger's frame 7: open until the grasp; during GRA
 `close_delay` (the palm is coming down), a blend of `close_time` from open to the planned contacts
 (the contacts of grasp/plan_object through the decoupling, eqs 28-29, so that they are where the palm
 will put them); in contact the force action regulates the contact force to the setpoint, never
-commanding beyond the force limit. ABORTED opens the hand.
+commanding beyond the force limit. The fingers touch with a light force until all three are in
+contact, then squeeze to the setpoint together: a finger that touches first would otherwise push the
+object away before the others arrive. ABORTED opens the hand.
 """
 
 from __future__ import annotations
@@ -53,6 +55,8 @@ class GripperControllerNode(Node):
                                  float(g["contact_threshold"]), float(g["torque_limit"]))
         if not 0.0 < float(g["force_setpoint"]) <= self.gains.force_limit:
             raise ValueError("gripper.force_setpoint must be in (0, force_limit]")
+        if not 0.0 < float(g["touch_force"]) <= float(g["force_setpoint"]) or not float(g["squeeze_time"]) > 0.0:
+            raise ValueError("gripper.touch_force must be in (0, force_setpoint] and gripper.squeeze_time positive")
         self.open_angles = np.asarray(g["open"], dtype=float)
         self.sync = TickSynchronizer(["phase"] if bool(p["wait_for_phase"]) else [])
         self.robot: RobotModel | None = None
@@ -64,6 +68,8 @@ class GripperControllerNode(Node):
         self.phase = MissionPhase.IDLE
         self.phase_start = 0.0
         self.release_from: list[np.ndarray] | None = None
+        self.in_contact = [False] * 3
+        self.all_in_contact_since: float | None = None
         self.last_targets: list[np.ndarray] | None = None
         self.command_pub = self.create_publisher(JointState, "gripper/command", RELIABLE)
         self.state_pub = self.create_publisher(GripperState, "control/gripper_state", RELIABLE)
@@ -107,13 +113,18 @@ class GripperControllerNode(Node):
         self.answer()
 
     def planned_contacts(self) -> list[tuple[np.ndarray, float]]:
-        """Each finger's fingertip target in its frame 7: planar position and approach angle."""
+        """Each finger's fingertip target in its frame 7: planar position and approach angle. The
+        target lies reach_beyond past the planned contact, along the approach, so that every finger
+        touches although the palm is a few millimetres off its planned pose; in contact the force
+        regulator, not the position, sets how hard it presses."""
         g = self.robot.fingers
         geometry = grasp_geometry(*self.plan, float(self.settings["fingertip_radius"]), g)
         targets = []
+        beyond = float(self.settings["reach_beyond"])
         for base, tip in zip(g.base_in_palm, geometry.fingertips, strict=True):
             local = base.actInv(geometry.palm.actInv(tip))
-            targets.append((local.translation[:2].copy(), float(np.arctan2(local.rotation[1, 0], local.rotation[0, 0]))))
+            angle = float(np.arctan2(local.rotation[1, 0], local.rotation[0, 0]))
+            targets.append((local.translation[:2] + beyond * np.array([np.cos(angle), np.sin(angle)]), angle))
         return targets
 
     def references(self, now: float) -> tuple[list[tuple[np.ndarray, np.ndarray, np.ndarray]], list[float], float]:
@@ -124,18 +135,33 @@ class GripperControllerNode(Node):
         elapsed = now - self.phase_start
         zero = np.zeros(2)
         if self.phase == MissionPhase.GRASPING or self.phase in CLOSED_PHASES:
-            closing = 0.0 if self.phase in CLOSED_PHASES else elapsed - float(self.settings["close_delay"])
+            closing = float("inf") if self.phase in CLOSED_PHASES else elapsed - float(self.settings["close_delay"])
             lam, lam_rate = blend(closing, float(self.settings["close_time"]))
             references = [(lam * open_position + (1 - lam) * target, lam_rate * (open_position - target), zero)
                           for target, _ in self.contact_targets]
             angles = [angle for _, angle in self.contact_targets]
-            return references, angles, float(self.settings["force_setpoint"])
+            return references, angles, self.grip_force(now)
         if self.phase == MissionPhase.ABORTED and self.release_from is not None:
             lam, lam_rate = blend(elapsed, float(self.settings["open_time"]))
             references = [(lam * start + (1 - lam) * open_position, lam_rate * (start - open_position), zero)
                           for start in self.release_from]
             return references, [open_angle] * 3, 0.0
         return [(open_position, zero, zero)] * 3, [open_angle] * 3, 0.0
+
+    def grip_force(self, now: float) -> float:
+        """The force setpoint [N]: the touch force until every finger is in contact, then a blend of
+        squeeze_time up to force_setpoint (held from then on)."""
+        g = self.settings
+        touch, full = float(g["touch_force"]), float(g["force_setpoint"])
+        if self.phase in CLOSED_PHASES:
+            return full
+        if not all(self.in_contact):
+            self.all_in_contact_since = None
+            return touch
+        if self.all_in_contact_since is None:
+            self.all_in_contact_since = now
+        lam, _ = blend(now - self.all_in_contact_since, float(g["squeeze_time"]))
+        return lam * touch + (1.0 - lam) * full
 
     def answer(self) -> None:
         if self.robot is None or self.plan is None:
@@ -175,6 +201,7 @@ class GripperControllerNode(Node):
             approach = np.array([np.cos(angles[k]), np.sin(angles[k])])
             command = self.controllers[k].update(angles_k, rates_k, inertia, bias[index], target, target_rate,
                                                  target_acceleration, approach, setpoint, sensed[:2], self.period)
+            self.in_contact[k] = command.in_contact
             efforts += [float(x) for x in command.torque]
             fingers.append(FingerState(
                 name=finger, mode=FingerState.MODE_FORCE if command.in_contact and setpoint > 0 else FingerState.MODE_POSITION,

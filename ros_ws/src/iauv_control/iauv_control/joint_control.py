@@ -17,12 +17,14 @@ class JointPidGains:
     integral_ratio: float  # ki = kp * omega * ratio [-]
     integral_limit: float  # torque the integral may hold [N m]
     armature: float  # reflected rotor inertia added to M_ii [kg m^2]
+    inertia_floor: tuple[float, ...] = (0.0,) * 7  # per joint, the least inertia the gains assume [kg m^2]
 
 
 class JointPid:
     """tau = K_pa e + K_da (qdot_r - qdot) + K_ia int(e) (eq 32), per joint, with
-    K_pa = J w^2, K_da = 2 zeta J w, K_ia = ratio K_pa w for J = M_ii(q) + armature, and the torque
-    clipped to the drives' saturation."""
+    K_pa = J w^2, K_da = 2 zeta J w, K_ia = ratio K_pa w for J = max(M_ii(q) + armature, floor), and
+    the torque clipped to the drives' saturation. The floor keeps a joint that moves little inertia (the
+    wrist roll) stiff enough against the load it holds (the grasped object hangs off its axis)."""
 
     def __init__(self, gains: JointPidGains, effort_limit: Array, period: float) -> None:
         if not gains.bandwidth > 0.0 or not gains.damping_ratio > 0.0 or not period > 0.0:
@@ -30,13 +32,17 @@ class JointPid:
         self.gains, self.effort_limit, self.period = gains, np.asarray(effort_limit, dtype=float), period
         self.integral = np.zeros(len(self.effort_limit))
 
-    def effort(self, inertia: Array, error: Array, rate_error: Array) -> Array:
-        """Joint torques [N m] from M_ii [kg m^2], e = q_r - q [rad] and qdot_r - qdot [rad/s]."""
+    def effort(self, inertia: Array, error: Array, rate_error: Array, feedforward: Array | None = None) -> Array:
+        """Joint torques [N m] from M_ii [kg m^2], e = q_r - q [rad] and qdot_r - qdot [rad/s], plus an
+        optional feedforward torque [N m] (the reference's inertial torque M(q) qddot_r)."""
         g = self.gains
-        j = np.asarray(inertia, dtype=float) + g.armature
+        j = np.maximum(np.asarray(inertia, dtype=float) + g.armature, np.asarray(g.inertia_floor, dtype=float))
         omega = 2.0 * np.pi * g.bandwidth
         kp, kd = j * omega**2, 2.0 * g.damping_ratio * j * omega
         ki = g.integral_ratio * kp * omega
         bound = g.integral_limit / ki if g.integral_ratio > 0.0 else np.zeros_like(kp)
         self.integral = np.clip(self.integral + error * self.period, -bound, bound)
-        return np.clip(kp * error + kd * rate_error + ki * self.integral, -self.effort_limit, self.effort_limit)
+        torque = kp * error + kd * rate_error + ki * self.integral
+        if feedforward is not None:
+            torque = torque + feedforward
+        return np.clip(torque, -self.effort_limit, self.effort_limit)
