@@ -21,6 +21,7 @@ from io import StringIO
 from pathlib import Path
 
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -75,7 +76,9 @@ class Recorder(Node):
         self.last_flush = time.monotonic()
         self.closed = False
         self.discover()
-        self.create_timer(0.5, self.discover)
+        # Wall-clock polling: on sim time the timer would not fire before the first /clock, and the
+        # first half second of the simulation would be lost.
+        self.create_timer(0.5, self.discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def wanted(self, topic: str) -> bool:
         if topic in SKIP or (self.exclude and self.exclude.search(topic)):

@@ -21,6 +21,7 @@ import numpy as np
 import rclpy
 import yaml
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from iauv_control.ros_support import load_defaults
 from iauv_tools import environment
@@ -133,7 +134,10 @@ def run(arguments: Any) -> int:
                                                                parameters["simulator"]), logs)
     say = (lambda _: None) if arguments.quiet else (lambda text: print(f"[mission] {text}", file=sys.stderr, flush=True))
     say(f"output in {out}")
-    rclpy.init(args=["--ros-args", "-p", "use_sim_time:=true"])
+    # No rclpy signal handlers: SIGINT and SIGTERM become KeyboardInterrupt here (main), and rclpy's
+    # handler thread, left running at exit, aborted the process ("terminate called without an active
+    # exception").
+    rclpy.init(args=["--ros-args", "-p", "use_sim_time:=true"], signal_handler_options=SignalHandlerOptions.NO)
     sequencer = Sequencer(settings, float(control["gripper"]["fingertip_radius"]), float(control["arm"]["safety_height"]),
                           float(control["gripper"]["force_setpoint"]), np.asarray(control["arm"]["carry_position"], float))
     executor = SingleThreadedExecutor()
@@ -145,7 +149,8 @@ def run(arguments: Any) -> int:
         except ExternalShutdownException:
             pass
 
-    threading.Thread(target=spin, daemon=True).start()
+    spinner = threading.Thread(target=spin, daemon=True)
+    spinner.start()
     processes: list[NodeProcess] = [recorder, *stack]
     outcome: dict[str, Any] = {"speed": arguments.speed, "seed": arguments.seed, "sensors": arguments.sensors,
                                "external_sim": bool(arguments.external_sim)}
@@ -167,6 +172,7 @@ def run(arguments: Any) -> int:
         stop_all([p for p in processes if p is not recorder])
         stop_all([recorder])
         executor.shutdown()
+        spinner.join(timeout=5.0)
         sequencer.destroy_node()
         rclpy.try_shutdown()
     machine = sequencer.machine
