@@ -272,3 +272,20 @@ def test_tick_synchronizer_waits_for_every_input_of_the_tick() -> None:
     sync.start_tick(20)
     sync.note("navigation", 20)
     assert sync.ready() == 20  # no picture at tick 20: no pose needed
+
+
+def test_object_track_weights_estimates_by_their_covariance_and_restarts_after_rejections() -> None:
+    from iauv_control.object_track import ObjectTrack
+
+    track = ObjectTrack(position_drift=0.0, angle_drift=0.0)
+    camera = pin.SE3.Identity()
+    far = np.diag([0.02**2] * 3 + [0.01**2] * 3)
+    near = np.diag([0.002**2] * 3 + [0.001**2] * 3)
+    track.update(0.0, camera, pin.SE3(np.eye(3), np.array([1.0, 0.0, 0.0])), far)
+    track.update(0.1, camera, pin.SE3(np.eye(3), np.array([1.01, 0.0, 0.0])), near)
+    # the precise estimate dominates: weight 0.02^2 / (0.02^2 + 0.002^2) = 0.990
+    assert track.pose.translation[0] == pytest.approx(1.0 + 0.01 * 0.02**2 / (0.02**2 + 0.002**2))
+    for k in range(3):  # three precise estimates 5 cm away, far beyond the gate
+        assert not track.update(0.2 + 0.1 * k, camera, pin.SE3(np.eye(3), np.array([1.06, 0.0, 0.0])), near)
+    assert track.update(0.5, camera, pin.SE3(np.eye(3), np.array([1.06, 0.0, 0.0])), near)
+    assert track.pose.translation[0] == pytest.approx(1.06) and track.restarts == 1

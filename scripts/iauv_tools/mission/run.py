@@ -139,7 +139,8 @@ def run(arguments: Any) -> int:
     # exception").
     rclpy.init(args=["--ros-args", "-p", "use_sim_time:=true"], signal_handler_options=SignalHandlerOptions.NO)
     sequencer = Sequencer(settings, float(control["gripper"]["fingertip_radius"]), float(control["arm"]["safety_height"]),
-                          float(control["gripper"]["force_setpoint"]), np.asarray(control["arm"]["carry_position"], float))
+                          float(control["gripper"]["force_setpoint"]), np.asarray(control["arm"]["carry_position"], float),
+                          str(control["odometry_topic"]))
     executor = SingleThreadedExecutor()
     executor.add_node(sequencer)
 

@@ -1,9 +1,10 @@
 """The mission's sequencer node: measures each tick and publishes mission/phase (iauv_tools.mission.phases).
 
 It answers a tick like a controller (iauv_control.tick_sync): once the tick's joint_states, its
-navigation estimate and, on camera ticks, its pose-estimation status are in. The gripper-object
-distance, the hand's alignment and the carried pose come from the navigation, the arm's forward
-kinematics on robot_description and the object track; the grip from the fingertip force sensors.
+navigation estimate (the controllers' odometry_topic) and, on camera ticks, its pose-estimation status
+are in. The gripper-object distance, the hand's alignment and the carried pose come from the
+navigation, the arm's forward kinematics on robot_description and the object track; the grip from the
+fingertip force sensors.
 It never reads ground truth.
 """
 
@@ -42,7 +43,7 @@ def se3_of(position: object, orientation: object) -> pin.SE3:
 
 class Sequencer(Node):
     def __init__(self, settings: PhaseSettings, fingertip_radius: float, safety_height: float, force_setpoint: float,
-                 carry_position: np.ndarray, **node_options: object) -> None:
+                 carry_position: np.ndarray, odometry_topic: str, **node_options: object) -> None:
         super().__init__("mission", namespace="iauv", **node_options)
         self.seen_sigma = settings.seen_sigma
         self.machine = PhaseMachine(settings)
@@ -67,7 +68,7 @@ class Sequencer(Node):
         self.phase_pub = self.create_publisher(MissionPhase, "mission/phase", RELIABLE)
         self.create_subscription(String, "robot_description", self.on_description, LATCHED)
         self.create_subscription(GraspPlan, "grasp/plan_object", self.on_plan, LATCHED)
-        self.create_subscription(Odometry, "navigation/odom", self.on_odometry, RELIABLE)
+        self.create_subscription(Odometry, odometry_topic, self.on_odometry, RELIABLE)
         self.create_subscription(PoseEstimateStatus, "perception/status", self.on_status, RELIABLE)
         self.create_subscription(PoseWithCovarianceStamped, "perception/object_pose", self.on_pose, RELIABLE)
         self.create_subscription(CameraInfo, "camera/camera_info", self.on_camera, SENSOR)

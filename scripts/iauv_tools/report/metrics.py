@@ -105,9 +105,11 @@ def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str,
         "object_end": series.object.position[-1].tolist() if len(series.object.time) else [],
     }
     # The vehicle: speed after the acceleration, pose errors along the reference.
+    # From the end of the acceleration until an abort (a safe abort stops the vehicle on purpose).
     cruise_from = start + context.acceleration_time
+    cruise_until = phase_start(series, "ABORTED") or float("inf")
     surge = series.vehicle.linear[:, 0]
-    after = series.vehicle.time >= cruise_from
+    after = (series.vehicle.time >= cruise_from) & (series.vehicle.time < cruise_until)
     time, errors = pose_errors(series)
     metrics["vehicle"] = {
         "cruise_speed": context.cruise_speed,

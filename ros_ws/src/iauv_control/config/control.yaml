@@ -7,6 +7,11 @@
   ros__parameters:
     control_period: 0.01          # [s] one lockstep tick; each tick is answered once its inputs are in
     wait_for_phase: true          # also wait for mission/phase of the tick (the orchestrator drives the task)
+    # The vehicle's pose the controllers act on: navigation/odom_local, IMU and DVL dead reckoning that no
+    # GPS fix moves (the path starts where the vehicle starts, and the hand needs the object relative to
+    # the vehicle), or navigation/odom, fused with GPS and pressure (GPS sigma 1.2 m: each fix nudges it,
+    # by a centimetre in a second at times, and the vehicle's speed with it: 79% of 0.1 m/s measured).
+    odometry_topic: navigation/odom_local
 
     vehicle:
       # g(eta) compensation of eq 34: the vehicle's own weight and buoyancy (Table 1 and the 1% excess);
@@ -100,7 +105,8 @@
       damping: 10.0               # K_df [N s/m]: damping ratio 0.8
       force_proportional: 0.5     # K_ff
       force_integral: 6.0         # K_if [1/s]
-      force_setpoint: 10.0        # f_d [N]: 3 x 0.5 x 10 N = 15 N of static friction against the 7.9 N object
+      force_setpoint: 15.0        # f_d [N]: 3 x 0.5 x 15 N = 22.5 N of static friction for the 7.9 N object; at 10 N the
+                                  # uneven share of the load saturated two fingers (4.5 N each) and it slipped
       force_limit: 20.0           # [N]: never commanded beyond (not to damage the object)
       # Until all three fingers touch, each presses only this hard: less than the floor's friction on the
       # object (0.5 x its 7.9 N weight in water), so the first finger to arrive does not push it away.

@@ -1,7 +1,8 @@
 """Arm controller node: the arm's reference of each mission phase (iauv_control.arm_reference: the
 trajectory generator of eqs 21-23 and the CLIK of eqs 30-31) and the seven joint PIDs (eq 32,
 iauv_control.joint_control). The object's pose comes from perception/object_pose through the
-navigation's vehicle pose and the arm's forward kinematics (iauv_control.object_track).
+navigation's dead-reckoned vehicle pose (navigation/odom_local, which a GPS fix never moves) and the
+arm's forward kinematics (iauv_control.object_track).
 """
 
 from __future__ import annotations
@@ -66,7 +67,7 @@ class ArmControllerNode(Node):
     def __init__(self, **node_options: object) -> None:
         super().__init__("arm_controller", namespace="iauv", **node_options)
         defaults = load_defaults("iauv_control", "control")
-        p = declare_defaults(self, {k: defaults[k] for k in ("control_period", "wait_for_phase", "arm")}
+        p = declare_defaults(self, {k: defaults[k] for k in ("control_period", "wait_for_phase", "odometry_topic", "arm")}
                              | {"gripper": {"fingertip_radius": defaults["gripper"]["fingertip_radius"]}})
         a = p["arm"]
         self.period = float(p["control_period"])
@@ -95,7 +96,7 @@ class ArmControllerNode(Node):
         self.state_pub = self.create_publisher(ArmState, "control/arm_state", RELIABLE)
         self.create_subscription(String, "robot_description", self.on_description, LATCHED)
         self.create_subscription(GraspPlan, "grasp/plan_object", self.on_plan, LATCHED)
-        self.create_subscription(Odometry, "navigation/odom", self.on_odometry, RELIABLE)
+        self.create_subscription(Odometry, str(p["odometry_topic"]), self.on_odometry, RELIABLE)
         self.create_subscription(MissionPhase, "mission/phase", self.on_phase, RELIABLE)
         self.create_subscription(PoseWithCovarianceStamped, "perception/object_pose", self.on_pose, RELIABLE)
         self.create_subscription(PoseEstimateStatus, "perception/status", self.on_status, RELIABLE)

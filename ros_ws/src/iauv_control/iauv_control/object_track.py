@@ -6,6 +6,11 @@ move until it is grasped, so the track is the covariance-weighted fusion of the 
 filter on a constant with a little process noise): distant, uncertain estimates barely move it, close
 ones dominate, and an estimate more than `gate` sigmas away is rejected as an outlier. Between images,
 the object in the arm's frame follows from the vehicle's current pose estimate.
+
+The world position of an estimate carries the navigation's error at its time, which is not white: many
+distant estimates fused together make the track confident of a position that is off by the navigation's
+drift, and a close, precise estimate then looks like an outlier. So after `restart_after` rejections in
+a row the track restarts from the latest estimate (the estimates agree with each other, not with it).
 """
 
 from __future__ import annotations
@@ -17,16 +22,20 @@ GATE = 16.27  # chi-square 99.9% with 3 degrees of freedom
 
 
 class ObjectTrack:
-    def __init__(self, position_drift: float = 0.01, angle_drift: float = 0.01) -> None:
-        """Args: position_drift [m/sqrt(s)], angle_drift [rad/sqrt(s)]: how fast the track may forget."""
+    def __init__(self, position_drift: float = 0.01, angle_drift: float = 0.01, restart_after: int = 3) -> None:
+        """Args: position_drift [m/sqrt(s)], angle_drift [rad/sqrt(s)]: how fast the track may forget;
+        restart_after: consecutive rejected estimates that restart the track."""
         self.position_drift = position_drift
         self.angle_drift = angle_drift
+        self.restart_after = restart_after
+        self.consecutive_rejections = 0
         self.pose: pin.SE3 | None = None
         self.position_covariance = np.eye(3)
         self.angle_covariance = np.eye(3)
         self.last_time: float | None = None
         self.accepted = 0
         self.rejected = 0
+        self.restarts = 0
 
     def update(self, time: float, world_from_camera: pin.SE3, camera_from_object: pin.SE3, covariance: np.ndarray) -> bool:
         """Fuse one estimate; `covariance` is POSIT's 6x6 over (position, rotation vector) in the camera frame.
@@ -35,10 +44,13 @@ class ObjectTrack:
         rotation = world_from_camera.rotation
         position_noise = rotation @ covariance[:3, :3] @ rotation.T
         angle_noise = rotation @ covariance[3:, 3:] @ rotation.T
-        if self.pose is None:
+        if self.pose is None or self.consecutive_rejections >= self.restart_after:
+            self.restarts += self.pose is not None
+            self.consecutive_rejections = 0
             self.pose = measured
             self.position_covariance, self.angle_covariance = position_noise, angle_noise
-            self.last_time, self.accepted = time, 1
+            self.last_time = time
+            self.accepted += 1
             return True
         dt = max(time - (self.last_time or time), 0.0)
         prior_p = self.position_covariance + np.eye(3) * self.position_drift**2 * dt
@@ -47,7 +59,9 @@ class ObjectTrack:
         s = prior_p + position_noise
         if float(innovation @ np.linalg.solve(s, innovation)) > GATE:
             self.rejected += 1
+            self.consecutive_rejections += 1
             return False
+        self.consecutive_rejections = 0
         gain = prior_p @ np.linalg.inv(s)
         translation = self.pose.translation + gain @ innovation
         self.position_covariance = (np.eye(3) - gain) @ prior_p

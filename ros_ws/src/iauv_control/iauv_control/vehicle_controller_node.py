@@ -1,5 +1,5 @@
 """Vehicle controller node: six SISO PIDs and the thruster allocation (iauv_control.vehicle_control) on
-navigation/odom, following the reference it publishes on control/vehicle_reference: a straight path at
+the navigation's estimate (odometry_topic), following the reference it publishes on control/vehicle_reference: a straight path at
 constant depth with the paper's speed profile (5 s of trapezoidal acceleration, then cruise, never
 stopping), started by the mission's navigation phase; a safe abort ramps the speed down and holds.
 """
@@ -33,7 +33,7 @@ class VehicleControllerNode(Node):
     def __init__(self, **node_options: object) -> None:
         super().__init__("vehicle_controller", namespace="iauv", **node_options)
         p = declare_defaults(self, {k: v for k, v in load_defaults("iauv_control", "control").items()
-                                    if k in ("control_period", "wait_for_phase", "vehicle", "reference")})
+                                    if k in ("control_period", "wait_for_phase", "odometry_topic", "vehicle", "reference")})
         v, r = p["vehicle"], p["reference"]
         self.period = float(p["control_period"])
         if not self.period > 0.0:
@@ -58,7 +58,7 @@ class VehicleControllerNode(Node):
         self.start: np.ndarray | None = None
         self.thrust_pub = self.create_publisher(Float64MultiArray, "thrusters/command", RELIABLE)
         self.reference_pub = self.create_publisher(Odometry, "control/vehicle_reference", RELIABLE)
-        self.create_subscription(Odometry, "navigation/odom", self.on_odometry, RELIABLE)
+        self.create_subscription(Odometry, str(p["odometry_topic"]), self.on_odometry, RELIABLE)
         self.create_subscription(MissionPhase, "mission/phase", self.on_phase, RELIABLE)
         self.create_subscription(JointState, "joint_states", self.on_tick, SENSOR)
 

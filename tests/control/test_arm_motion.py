@@ -1,0 +1,89 @@
+"""The arm's motion design: the CLIK with a free axis, the joint PIDs, and a kinematic rehearsal of
+the whole task (the real arm reference and phase machine, the arm exactly on its references)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from iauv_control.clik import Clik, ClikGains, perpendicular_basis
+from iauv_control.joint_control import JointPid, JointPidGains
+from iauv_control.robot_model import RobotModel
+from iauv_sim.description.urdf_builder import build_robot_description
+from iauv_sim.parameters import load_config
+from tests.support.rehearsal import rehearse
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotModel:
+    return RobotModel(build_robot_description(load_config("iauv")["robot"]).urdf)
+
+
+def test_perpendicular_basis_is_orthonormal_and_normal_to_the_axis() -> None:
+    for axis in (np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]), np.array([0.6, -0.8, 0.0])):
+        basis = perpendicular_basis(axis)
+        assert basis @ basis.T == pytest.approx(np.eye(2), abs=1e-12)
+        assert basis @ axis == pytest.approx(np.zeros(2), abs=1e-12)
+
+
+def test_a_free_axis_lets_the_hand_follow_an_object_passing_beside_the_vehicle(robot: RobotModel) -> None:
+    """The hand held upright over a point that passes the shoulder at 0.25 m/s, 0.45 m to the side: with
+    its roll about the vertical free the CLIK follows within millimetres; holding the roll as well it
+    cannot (the arm has no joint about the hand's axis)."""
+    vertical = robot.base_to_arm.rotation.T @ np.array([0.0, 0.0, 1.0])
+
+    def follow(free: bool) -> float:
+        clik = Clik(robot, ClikGains(8.0, 8.0, 0.05, 0.5, 1.5, 0.5), "palm")
+        q = robot.with_arm(robot.configuration({}), np.array([1.61, 0.96, -1.57, 0.35, 2.85, 0.66, -2.89]))
+        start = robot.placement_in_base(q, "palm").translation.copy()
+        roll = robot.placement(q, "palm").rotation
+        worst = 0.0
+        for k in range(int(1.2 / 0.25 / 0.01)):
+            target = np.array([start[0] - 0.25 * k * 0.01, 0.45, -0.48])
+            palm = robot.placement(q, "palm").rotation
+            x = -vertical
+            y = (palm if free else roll)[:, 1] - x * ((palm if free else roll)[:, 1] @ x)
+            y /= np.linalg.norm(y)
+            goal = robot.base_to_arm.actInv(pin.SE3(robot.base_to_arm.rotation @ np.column_stack([x, y, np.cross(x, y)]), target))
+            twist = np.concatenate([robot.base_to_arm.rotation.T @ np.array([-0.25, 0.0, 0.0]), np.zeros(3)])
+            q, _, _, _ = clik.step(q, goal, twist, 0.01, vertical if free else None)
+            if k > 50:
+                worst = max(worst, float(np.linalg.norm(robot.placement_in_base(q, "palm").translation - target)))
+        return worst
+
+    assert follow(free=True) < 0.01
+    assert follow(free=False) > 0.05
+
+
+def test_joint_pid_gains_scale_with_inertia_and_respect_the_floor_and_saturation() -> None:
+    gains = JointPidGains(bandwidth=1.5, damping_ratio=0.8, integral_ratio=0.25, integral_limit=30.0, armature=0.0,
+                          inertia_floor=(0.0, 0.3))
+    pid = JointPid(gains, np.array([50.0, 50.0]), 0.01)
+    omega = 2.0 * np.pi * 1.5
+    torque = pid.effort(np.array([2.0, 0.01]), np.array([0.01, 0.01]), np.zeros(2))
+    # the first period's integral adds error * dt * ki
+    expected = np.array([2.0, 0.3]) * omega**2 * 0.01 * (1.0 + 0.25 * omega * 0.01)
+    assert torque == pytest.approx(expected, rel=1e-9)
+    assert np.all(np.abs(pid.effort(np.ones(2), np.array([10.0, -10.0]), np.zeros(2))) <= 50.0)
+    bounded = JointPid(gains, np.array([1e6, 1e6]), 0.01)
+    for _ in range(10000):
+        bounded.effort(np.array([2.0, 2.0]), np.array([1.0, 1.0]), np.zeros(2))
+    ki = 0.25 * np.array([2.0, 2.0]) * omega**3
+    assert ki * bounded.integral == pytest.approx([30.0, 30.0])  # the integral holds at most its limit
+
+
+@pytest.mark.parametrize("speed", [0.1, 0.2, 0.25])
+def test_the_task_rehearsed_kinematically_completes_at_the_papers_speeds(speed: float) -> None:
+    result = rehearse(speed)
+    assert result.final_phase == "COMPLETED", result.phases
+    assert [p for _, p, _ in result.phases] == [1, 2, 3, 4, 5, 6]
+    assert result.grasp_offset < 0.01  # the palm stays within 1 cm of its grasp pose while the fingers close
+    assert result.clik_error["GRASPING"] < 0.005 and result.clik_error["POSITIONING"] < 0.02
+    assert result.limit_margin > 0.05  # no joint reference at its limit
+    assert 0.2 < result.object_at_grasp < 0.8  # well inside the reach, ahead of the shoulder
+
+
+def test_the_rehearsal_fails_when_the_object_is_out_of_reach() -> None:
+    result = rehearse(0.25, object_xy=(3.0, 1.6), duration=30.0)
+    assert result.final_phase != "COMPLETED"

@@ -1,0 +1,68 @@
+"""`scripts/iauv mission` end to end: the real processes, the paper's three speeds (Table 8).
+
+Each mission runs once per session (lockstep and seeded, so a run is reproducible) and the tests read
+its metrics.json, written by the report from the recorded ground truth.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from iauv_tools.environment import REPO
+
+IAUV = str(REPO / "scripts" / "iauv")
+
+
+def run_mission(out: Path, speed: float, sensors: str) -> dict[str, Any]:
+    completed = subprocess.run(
+        [IAUV, "mission", "--speed", str(speed), "--sensors", sensors, "--out", str(out), "--quiet"],
+        capture_output=True, text=True, timeout=600,
+    )
+    metrics = json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").is_file() else {}
+    return {"returncode": completed.returncode, "stderr": completed.stderr, "metrics": metrics, "out": out}
+
+
+@pytest.fixture(scope="session", params=[("ideal", 0.1), ("ideal", 0.2), ("ideal", 0.25), ("noisy", 0.1), ("noisy", 0.25)],
+                ids=lambda p: f"{p[0]}-{p[1]}")
+def mission(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    sensors, speed = request.param
+    result = run_mission(tmp_path_factory.mktemp(f"mission-{sensors}-{speed}"), speed, sensors)
+    result |= {"speed": speed, "sensors": sensors}
+    return result
+
+
+def test_the_cylinder_is_grasped_lifted_and_held(mission: dict[str, Any]) -> None:
+    m = mission["metrics"]
+    assert mission["returncode"] == 0, mission["stderr"][-3000:]
+    assert m["final_phase"] == "COMPLETED"
+    assert m["grasp"]["held_at_end"]
+    assert m["grasp"]["lift_at_end"] >= 0.05
+
+
+def test_the_vehicle_never_slows_below_ninety_percent_of_cruise(mission: dict[str, Any]) -> None:
+    assert mission["metrics"]["vehicle"]["min_speed_ratio"] >= 0.9
+
+
+def test_fingertip_forces_stay_within_the_limit(mission: dict[str, Any]) -> None:
+    grasp = mission["metrics"]["grasp"]
+    assert grasp["within_force_limit"] and max(grasp["finger_force_max"]) <= grasp["force_limit"]
+
+
+def test_the_x_error_at_full_speed_is_at_most_two_centimetres(mission: dict[str, Any]) -> None:
+    if mission["sensors"] != "ideal" or mission["speed"] != 0.25:
+        pytest.skip("the paper's 2 cm (Figure 28) is for 0.25 m/s with ideal sensors")
+    assert mission["metrics"]["vehicle"]["pose_error"]["x"]["max_abs"] <= 0.02
+
+
+def test_the_mission_directory_holds_the_bag_logs_and_figures(mission: dict[str, Any]) -> None:
+    out: Path = mission["out"]
+    assert (out / "bag" / "metadata.yaml").is_file() and list((out / "bag").glob("*.mcap"))
+    assert {p.name for p in (out / "logs").iterdir()} >= {"simulator.log", "navigation.log", "arm_controller.log"}
+    for figure in mission["metrics"]["figures"]:
+        assert (out / figure).stat().st_size > 10_000
+    assert json.loads((out / "mission.json").read_text())["phase"] == "COMPLETED"

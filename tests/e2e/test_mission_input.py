@@ -1,0 +1,53 @@
+"""Bad input to `scripts/iauv mission`: a clear error before anything starts."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from iauv_tools.environment import REPO
+
+IAUV = str(REPO / "scripts" / "iauv")
+
+
+def mission(*arguments: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([IAUV, "mission", *arguments], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("speed, message", [("-0.1", "must be in (0, 0.5]"), ("5", "must be in (0, 0.5]"),
+                                            ("fast", "invalid float value")])
+def test_a_bad_speed_is_refused(tmp_path: Path, speed: str, message: str) -> None:
+    result = mission("--speed", speed, "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and message in result.stderr
+    assert not (tmp_path / "out" / "logs").exists()
+
+
+def test_a_missing_config_is_refused(tmp_path: Path) -> None:
+    result = mission("--config", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and "no such file" in result.stderr
+
+
+@pytest.mark.parametrize("text, message", [("nodes: [unclosed", "not valid YAML"), ("- a list", "expected a mapping"),
+                                           ("bogus: 1", "unknown sections ['bogus']"),
+                                           ("mission: {phases: {seen_frame: 3}}", "mission.phases")])
+def test_a_malformed_config_is_refused(tmp_path: Path, text: str, message: str) -> None:
+    config = tmp_path / "mission.yaml"
+    config.write_text(text)
+    result = mission("--config", str(config), "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert not (tmp_path / "out" / "logs").exists()
+
+
+def test_an_unwritable_output_directory_is_refused(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = mission("--out", str(blocker / "sub"))
+    assert result.returncode == 2 and "cannot write there" in result.stderr
+
+
+def test_an_output_directory_holding_a_mission_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "bag").mkdir()
+    result = mission("--out", str(tmp_path))
+    assert result.returncode == 2 and "holds a mission already" in result.stderr
