@@ -110,7 +110,12 @@ def add_replay(sub: argparse._SubParsersAction) -> None:
         "--remap", action="append", default=[], metavar="FROM:=TO", help="publish topic FROM as TO (repeatable)"
     )
     parser.add_argument("--loop", action="store_true", help="start again at the end")
-    parser.add_argument("--clock", action="store_true", help="publish /clock from the bag's time")
+    parser.add_argument(
+        "--clock", action="store_true", help="publish /clock from the bag's log times (the bag's own /clock is dropped)"
+    )
+    parser.add_argument(
+        "--delay", type=float, default=0.5, help="wall seconds to wait after creating the publishers (default 0.5)"
+    )
 
 
 def add_bag(sub: argparse._SubParsersAction) -> None:

@@ -1,39 +1,24 @@
 """`scripts/iauv mission` end to end: the real processes, the paper's three speeds (Table 8).
 
-Each mission runs once per session (lockstep and seeded, so a run is reproducible) and the tests read
-its metrics.json, written by the report from the recorded ground truth.
+Each mission runs once per session (tests/e2e/conftest.py) and the tests read its metrics.json, written
+by the report from the recorded ground truth.
 """
 
 from __future__ import annotations
 
 import json
-import subprocess
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from iauv_tools.environment import REPO
-
-IAUV = str(REPO / "scripts" / "iauv")
-
-
-def run_mission(out: Path, speed: float, sensors: str) -> dict[str, Any]:
-    completed = subprocess.run(
-        [IAUV, "mission", "--speed", str(speed), "--sensors", sensors, "--out", str(out), "--quiet"],
-        capture_output=True, text=True, timeout=600,
-    )
-    metrics = json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").is_file() else {}
-    return {"returncode": completed.returncode, "stderr": completed.stderr, "metrics": metrics, "out": out}
+from tests.support.missions import MissionRunner
 
 
 @pytest.fixture(scope="session", params=[("ideal", 0.1), ("ideal", 0.2), ("ideal", 0.25), ("noisy", 0.1), ("noisy", 0.25)],
                 ids=lambda p: f"{p[0]}-{p[1]}")
-def mission(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    sensors, speed = request.param
-    result = run_mission(tmp_path_factory.mktemp(f"mission-{sensors}-{speed}"), speed, sensors)
-    result |= {"speed": speed, "sensors": sensors}
-    return result
+def mission(request: pytest.FixtureRequest, missions: MissionRunner) -> dict[str, Any]:
+    return missions(*request.param)
 
 
 def test_the_cylinder_is_grasped_lifted_and_held(mission: dict[str, Any]) -> None:

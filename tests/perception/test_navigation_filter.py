@@ -126,6 +126,21 @@ def test_an_outlier_is_gated_and_counted() -> None:
     np.testing.assert_allclose(f.position, before)
 
 
+def test_a_sensor_that_keeps_failing_the_gate_is_fused_on_its_fifth_sample() -> None:
+    """An overconfident filter (velocity 2 cm/s off with a sigma of 0.1 mm/s) must not lock the DVL
+    out: four rejections, then the DVL is believed and the velocity comes back."""
+    f = NavigationFilter(config(reopen_after=5))
+    f.initialise_attitude(np.eye(3))
+    f.predict(0.0, np.array([0.0, 0.0, G]), np.zeros(3))
+    f.velocity = np.array([0.02, 0.0, 0.0])
+    f.covariance = np.eye(15) * 1e-12  # converged everywhere, and wrongly sure of its velocity
+    f.covariance[3:6, 3:6] = np.eye(3) * 1e-8
+    accepted = [f.update_dvl(np.zeros(3)) for _ in range(6)]
+    assert accepted == [False, False, False, False, True, True]
+    assert f.rejections.dvl == 4 and f.consecutive.dvl == 0
+    assert np.linalg.norm(f.velocity) < 2e-3
+
+
 def test_the_dvl_lever_arm_is_taken_at_the_measurement_instant() -> None:
     """While the vehicle's pitch rate changes fast, the DVL 0.2 m under the CG sees omega x r; the
     filter's prediction of it must use the rate at that instant, not the IMU's mean of the last period."""

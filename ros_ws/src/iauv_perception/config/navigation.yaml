@@ -23,3 +23,5 @@
     gps_position: [-0.3, 0.0, 0.3]
     initial_position_sigma: 0.05  # [m]: the vehicle starts at the world origin (its definition)
     initial_velocity_sigma: 0.05  # [m/s]: at rest
+    reopen_after: 5               # the 5th gate failure in a row of one sensor is fused anyway (an
+                                  # overconfident filter, not an outlier): 0.5 s of DVL, 50 ms of IMU

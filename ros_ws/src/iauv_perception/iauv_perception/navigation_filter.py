@@ -6,7 +6,10 @@ prediction (strapdown: v' = R (f - b_a) + g, q' = q (x) (w - b_g)); updates come
 orientation (sigma 0.1 deg), the DVL's velocity over ground in its frame, the pressure sensor's depth and
 the GPS's horizontal position (Sola 2017, "Quaternion kinematics for the error-state Kalman filter").
 Each update is gated: an innovation whose Mahalanobis distance exceeds the chi-square quantile is
-rejected as an outlier and counted. A sensor that falls silent just stops updating; the prediction
+rejected as an outlier and counted. A sensor whose `reopen_after`-th measurement in a row fails the gate is no outlier: the
+filter is the one that is wrong (overconfident): its covariance is scaled up (by powers of two) until
+the innovation passes the gate, and the measurement is fused; without this a filter with a tight sigma and no position fix could lock itself out of the DVL
+and dead-reckon on the IMU alone. A sensor that falls silent just stops updating; the prediction
 carries the estimate (DVL dead reckoning through GPS or pressure dropouts, and so on).
 """
 
@@ -45,6 +48,7 @@ class FilterConfig:
     initial_position_sigma: float  # [m]
     initial_velocity_sigma: float  # [m/s]
     initial_bias_sigma: tuple[float, float] = (0.05, 0.005)  # accelerometer [m/s^2], gyro [rad/s]
+    reopen_after: int = 5  # the n-th gate failure in a row of one sensor is fused anyway
 
 
 @dataclass
@@ -69,6 +73,7 @@ class NavigationFilter:
     previous_angular_velocity: Array = field(default_factory=lambda: np.zeros(3))  # the one before [rad/s]
     specific_force: Array = field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
     rejections: Rejections = field(default_factory=Rejections)
+    consecutive: Rejections = field(default_factory=Rejections)  # rejections in a row, per sensor
 
     def __post_init__(self) -> None:
         c = self.config
@@ -128,9 +133,21 @@ class NavigationFilter:
     def _update(self, residual: Array, h: Array, variance: Array, kind: str) -> bool:
         s = h @ self.covariance @ h.T + variance
         distance = float(residual @ np.linalg.solve(s, residual))
-        if distance > GATE[len(residual)]:
-            setattr(self.rejections, kind, getattr(self.rejections, kind) + 1)
-            return False
+        gate = GATE[len(residual)]
+        if distance > gate:
+            if getattr(self.consecutive, kind) + 1 < self.config.reopen_after:
+                setattr(self.rejections, kind, getattr(self.rejections, kind) + 1)
+                setattr(self.consecutive, kind, getattr(self.consecutive, kind) + 1)
+                return False
+            # the filter is overconfident: inflate its covariance until the innovation passes the gate
+            projected = h @ self.covariance @ h.T
+            factor = 1.0
+            while distance > gate and factor < 1e12:
+                factor *= 2.0
+                s = factor * projected + variance
+                distance = float(residual @ np.linalg.solve(s, residual))
+            self.covariance = self.covariance * factor
+        setattr(self.consecutive, kind, 0)
         gain = self.covariance @ h.T @ np.linalg.inv(s)
         correction = gain @ residual
         identity = np.eye(15)

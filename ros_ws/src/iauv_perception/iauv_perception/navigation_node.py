@@ -27,6 +27,8 @@ class Navigation(Node):
     def __init__(self, **node_options: object) -> None:
         super().__init__("navigation", namespace="iauv", **node_options)
         p = declare_defaults(self, load_defaults("iauv_perception", "navigation"))
+        if int(p["reopen_after"]) < 1:
+            raise ValueError("reopen_after must be at least 1")
         for name in ("gps_sigma", "depth_sigma", "dvl_sigma", "orientation_sigma", "imu_rate"):
             if not float(p[name]) > 0.0:
                 raise ValueError(f"{name} must be positive")
@@ -40,6 +42,7 @@ class Navigation(Node):
             gps_position=np.asarray(p["gps_position"], float),
             initial_position_sigma=float(p["initial_position_sigma"]),
             initial_velocity_sigma=float(p["initial_velocity_sigma"]),
+            reopen_after=int(p["reopen_after"]),
         )
         self.filter = NavigationFilter(config)
         self.local = NavigationFilter(config)

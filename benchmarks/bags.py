@@ -1,0 +1,96 @@
+"""Recorder throughput and replay timing, on the bag source of the tests (tests/support/bag_source.py).
+
+Throughput: the source publishes its simulator-like traffic (640x480 rgb8 images at 10 Hz of its sim
+time, IMU and joint states at 100 Hz, ...) as fast as the speed factor asks; the recorder's figures are
+what reached the bag per wall second while the source ran, and whether anything was lost.
+Replay timing: a recorded bag is replayed at rate 1 while a subscriber process notes when each IMU
+message arrives; the figure is the deviation of each received inter-message time from the recorded one
+(log times), p50, p99 and max.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from iauv_tools.bag_read import iter_messages, summarise
+from iauv_tools.environment import REPO
+
+IAUV = str(REPO / "scripts" / "iauv")
+SPEED = 4.0  # source sim seconds per wall second: 40 images/s, 37 MB/s offered
+DURATION = 20.0  # [s] of source sim time
+
+
+def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float]:
+    recorder = subprocess.Popen([IAUV, "record", "--all", "--use-sim-time", "-o", str(bag)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    start = time.monotonic()
+    source = subprocess.run([sys.executable, "-m", "tests.support.bag_source", "--duration", str(duration),
+                             "--speed", str(speed)], cwd=REPO, capture_output=True, text=True, timeout=600)
+    recorder.send_signal(signal.SIGINT)
+    recorder.wait(60)
+    return json.loads(source.stdout.strip().splitlines()[-1]), time.monotonic() - start
+
+
+RECEIVER = """
+import sys, time, rclpy
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import Imu
+rclpy.init()
+node = rclpy.create_node("replay_timing")
+arrivals = []
+node.create_subscription(Imu, "/src/imu/data", lambda m: arrivals.append(time.monotonic()), qos_profile_sensor_data)
+deadline = time.monotonic() + float(sys.argv[1])
+while time.monotonic() < deadline:
+    rclpy.spin_once(node, timeout_sec=0.05)
+print(" ".join(repr(a) for a in arrivals))
+"""
+
+
+def replay_timing(bag: Path) -> dict[str, float]:
+    recorded = [m.log_time_ns * 1e-9 for m in iter_messages(bag, {"/src/imu/data"})]
+    duration = recorded[-1] - recorded[0]
+    receiver = subprocess.Popen([sys.executable, "-c", RECEIVER, str(duration + 12.0)], stdout=subprocess.PIPE,
+                                text=True)
+    time.sleep(2.0)
+    subprocess.run([IAUV, "replay", str(bag), "--topics", "/src/imu/data", "--delay", "2"],
+                   capture_output=True, timeout=600, check=True)
+    arrivals = [float(a) for a in receiver.communicate(timeout=120)[0].split()]
+    received = np.diff(arrivals)
+    expected = np.diff(recorded)
+    n = min(len(received), len(expected))
+    deviation = np.abs(received[:n] - expected[:n]) * 1e3
+    return {
+        "replay: IMU messages received / recorded [-]": len(arrivals) / len(recorded),
+        "replay: inter-message time deviation p50 [ms]": float(np.percentile(deviation, 50)),
+        "replay: inter-message time deviation p99 [ms]": float(np.percentile(deviation, 99)),
+        "replay: inter-message time deviation max [ms]": float(deviation.max()),
+    }
+
+
+def run() -> dict[str, float]:
+    with tempfile.TemporaryDirectory() as directory:
+        bag = Path(directory) / "throughput"
+        published, wall = record(bag, DURATION, SPEED)
+        summary = summarise(bag)
+        recorded = {name: t.count for name, t in summary.topics.items()}
+        size = sum(p.stat().st_size for p in summary.files)
+        lost = sum(max(0, count - recorded.get(name, 0)) for name, count in published.items())
+        source_wall = DURATION / SPEED
+        figures = {
+            "record: written [MB/s]": size / source_wall / 1e6,
+            "record: messages written [msg/s]": sum(recorded.values()) / source_wall,
+            "record: messages lost [-]": float(lost),
+            "record: wall time of the whole run incl. start-up [s]": wall,
+        }
+        slow = Path(directory) / "timing"
+        record(slow, 10.0, 1.0)
+        figures |= replay_timing(slow)
+    return figures
