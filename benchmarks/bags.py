@@ -29,11 +29,19 @@ DURATION = 20.0  # [s] of source sim time
 
 
 def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float]:
-    recorder = subprocess.Popen([IAUV, "record", "--all", "--use-sim-time", "-o", str(bag)],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    recorder = subprocess.Popen(
+        [IAUV, "record", "--all", "--use-sim-time", "-o", str(bag)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     start = time.monotonic()
-    source = subprocess.run([sys.executable, "-m", "tests.support.bag_source", "--duration", str(duration),
-                             "--speed", str(speed)], cwd=REPO, capture_output=True, text=True, timeout=600)
+    source = subprocess.run(
+        [sys.executable, "-m", "tests.support.bag_source", "--duration", str(duration), "--speed", str(speed)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     recorder.send_signal(signal.SIGINT)
     recorder.wait(60)
     return json.loads(source.stdout.strip().splitlines()[-1]), time.monotonic() - start
@@ -57,11 +65,16 @@ print(" ".join(repr(a) for a in arrivals))
 def replay_timing(bag: Path) -> dict[str, float]:
     recorded = [m.log_time_ns * 1e-9 for m in iter_messages(bag, {"/src/imu/data"})]
     duration = recorded[-1] - recorded[0]
-    receiver = subprocess.Popen([sys.executable, "-c", RECEIVER, str(duration + 12.0)], stdout=subprocess.PIPE,
-                                text=True)
+    receiver = subprocess.Popen(
+        [sys.executable, "-c", RECEIVER, str(duration + 12.0)], stdout=subprocess.PIPE, text=True
+    )
     time.sleep(2.0)
-    subprocess.run([IAUV, "replay", str(bag), "--topics", "/src/imu/data", "--delay", "2"],
-                   capture_output=True, timeout=600, check=True)
+    subprocess.run(
+        [IAUV, "replay", str(bag), "--topics", "/src/imu/data", "--delay", "2"],
+        capture_output=True,
+        timeout=600,
+        check=True,
+    )
     arrivals = [float(a) for a in receiver.communicate(timeout=120)[0].split()]
     received = np.diff(arrivals)
     expected = np.diff(recorded)

@@ -9,7 +9,7 @@ merely lacks its summary (it ends after a complete record) is summarised with st
 from __future__ import annotations
 
 import sys
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 from iauv_tools.bag_read import BagError, BagSummary, summarise
@@ -23,7 +23,7 @@ EPOCH_THRESHOLD_NS = 10**18
 def describe_time(ns: int) -> str:
     if ns < EPOCH_THRESHOLD_NS:
         return f"{ns * 1e-9:.3f} s (sim time)"
-    return datetime.fromtimestamp(ns * 1e-9, tz=timezone.utc).isoformat(timespec="milliseconds")
+    return datetime.fromtimestamp(ns * 1e-9, tz=UTC).isoformat(timespec="milliseconds")
 
 
 def format_summary(summary: BagSummary) -> str:
@@ -31,8 +31,12 @@ def format_summary(summary: BagSummary) -> str:
     lines = [
         f"Bag:        {summary.folder}",
         f"Files:      {', '.join(p.name for p in summary.files)} ({size / 1e6:.1f} MB)",
-        "Summary:    " + ("from the file footer" if summary.from_footer
-                          else "rebuilt by scanning the file (no footer: the recording did not close)"),
+        "Summary:    "
+        + (
+            "from the file footer"
+            if summary.from_footer
+            else "rebuilt by scanning the file (no footer: the recording did not close)"
+        ),
     ]
     if summary.problem:
         lines.append(f"Stopped:    {summary.problem}")

@@ -94,7 +94,7 @@ def bag_metadata(path: Path) -> dict:
     recording may have none: the .mcap files then speak for themselves)."""
     try:
         info = YAML(typ="safe").load(path.read_text())["rosbag2_bagfile_information"]
-    except Exception:  # noqa: BLE001 - any damage means "no usable metadata"
+    except Exception:
         return {}
     return info if isinstance(info, dict) else {}
 
@@ -140,8 +140,10 @@ class FileScan:
                     return
                 except (McapError, struct.error, ValueError, EOFError) as error:
                     if not header_seen:
-                        raise BagError(f"{self.path}: not a readable MCAP file (it ends or breaks before its "
-                                       "header record is complete)") from error
+                        raise BagError(
+                            f"{self.path}: not a readable MCAP file (it ends or breaks before its "
+                            "header record is complete)"
+                        ) from error
                     self.problem = stopped_reason(self.path, offset, error, self.complete_chunks)
                     return
                 header_seen = True
@@ -166,8 +168,9 @@ def stopped_reason(path: Path, offset: int, error: Exception, chunks: int) -> st
     return f"{path.name}: {what} at byte {offset}; the {chunks} complete chunks before it were read"
 
 
-def iter_messages(folder: Path, topics: set[str] | None = None, problems: list[str] | None = None
-                  ) -> Iterator[RecordedMessage]:
+def iter_messages(
+    folder: Path, topics: set[str] | None = None, problems: list[str] | None = None
+) -> Iterator[RecordedMessage]:
     """The bag's messages in file order (= arrival order for our recorder). Reading stops at the first
     damaged record of each file; its description is appended to `problems` if given."""
     for path in bag_files(folder):
@@ -175,8 +178,9 @@ def iter_messages(folder: Path, topics: set[str] | None = None, problems: list[s
         for channel, message in scan.messages():
             if topics is None or channel.topic in topics:
                 schema = scan.schemas.get(channel.schema_id)
-                yield RecordedMessage(channel.topic, schema.name if schema else "", message.log_time,
-                                      message.data, channel_qos(channel))
+                yield RecordedMessage(
+                    channel.topic, schema.name if schema else "", message.log_time, message.data, channel_qos(channel)
+                )
         if scan.problem and problems is not None:
             problems.append(scan.problem)
 
@@ -201,8 +205,9 @@ def summarise(folder: Path) -> BagSummary:
             stats = summary.statistics
             for cid, channel in summary.channels.items():
                 schema = summary.schemas.get(channel.schema_id)
-                entry = topics.setdefault(channel.topic, TopicSummary(channel.topic, schema.name if schema else "",
-                                                                      0, channel_qos(channel)))
+                entry = topics.setdefault(
+                    channel.topic, TopicSummary(channel.topic, schema.name if schema else "", 0, channel_qos(channel))
+                )
                 entry.count += stats.channel_message_counts.get(cid, 0)
             if stats.message_count:
                 start, end = min(start, stats.message_start_time), max(end, stats.message_end_time)
@@ -211,14 +216,16 @@ def summarise(folder: Path) -> BagSummary:
         scan = FileScan(path)
         for channel, message in scan.messages():
             schema = scan.schemas.get(channel.schema_id)
-            entry = topics.setdefault(channel.topic, TopicSummary(channel.topic, schema.name if schema else "",
-                                                                  0, channel_qos(channel)))
+            entry = topics.setdefault(
+                channel.topic, TopicSummary(channel.topic, schema.name if schema else "", 0, channel_qos(channel))
+            )
             entry.count += 1
             start, end = min(start, message.log_time), max(end, message.log_time)
         for channel in scan.channels.values():
             schema = scan.schemas.get(channel.schema_id)
-            topics.setdefault(channel.topic, TopicSummary(channel.topic, schema.name if schema else "", 0,
-                                                          channel_qos(channel)))
+            topics.setdefault(
+                channel.topic, TopicSummary(channel.topic, schema.name if schema else "", 0, channel_qos(channel))
+            )
         if scan.problem:
             problems.append(scan.problem)
     if not any(t.count for t in topics.values()):
@@ -232,6 +239,6 @@ def parse_offered_qos(text: str) -> list[dict]:
         return []
     try:
         profiles = YAML(typ="safe").load(text)
-    except Exception:  # noqa: BLE001 - an unreadable profile list means "unknown"
+    except Exception:
         return []
     return profiles if isinstance(profiles, list) else []

@@ -26,8 +26,10 @@ def main(argv: list[str]) -> int:
     names = arguments.names or BENCHMARKS
     unknown = [n for n in names if n not in BENCHMARKS]
     if unknown:
-        print(f"scripts/iauv bench: unknown benchmark(s) {', '.join(unknown)}; known: {', '.join(BENCHMARKS)}",
-              file=sys.stderr)
+        print(
+            f"scripts/iauv bench: unknown benchmark(s) {', '.join(unknown)}; known: {', '.join(BENCHMARKS)}",
+            file=sys.stderr,
+        )
         return 2
     sys.path.insert(0, str(REPO))
     results: dict[str, dict[str, float]] = {}

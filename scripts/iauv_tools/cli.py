@@ -64,9 +64,7 @@ def add_mission(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--speed", type=float, default=0.25, help="cruise speed in m/s (default 0.25)")
     parser.add_argument("--seed", type=int, default=1, help="seed of every random generator (default 1)")
-    parser.add_argument(
-        "--sensors", choices=("ideal", "noisy"), default="ideal", help="sensor noise (default ideal)"
-    )
+    parser.add_argument("--sensors", choices=("ideal", "noisy"), default="ideal", help="sensor noise (default ideal)")
     parser.add_argument("--out", default=None, help="output directory (default results/mission-<time>)")
     parser.add_argument("--config", default=None, help="a mission YAML file overriding the defaults")
     parser.add_argument(

@@ -38,7 +38,7 @@ def acquire_domain_id() -> DomainLease:
     start = os.getpid() % span
     for offset in range(span):
         domain_id = FIRST_ID + (start + offset) % span
-        handle = open(LOCK_DIRECTORY / f"{domain_id}.lock", "w")
+        handle = open(LOCK_DIRECTORY / f"{domain_id}.lock", "w")  # noqa: SIM115 - held for the lease
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -67,7 +67,12 @@ def run_tests(pytest_args: list[str], env: dict[str, str], python: Path) -> int:
 
 def main(argv: list[str]) -> int:
     parser = cli.build_parser()
-    arguments = parser.parse_args(argv)
+    if argv[:1] == ["test"] and argv[1:2] not in (["-h"], ["--help"]):
+        # everything after `test` belongs to pytest, options first included (`test -x -k contact`)
+        arguments = parser.parse_args(["test"])
+        arguments.pytest_args = argv[1:]
+    else:
+        arguments = parser.parse_args(argv)
     try:
         env = environment.ensure_environment()
     except environment.SetupError as error:

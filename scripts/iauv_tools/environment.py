@@ -56,8 +56,9 @@ def sha256_of_file(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def sources_digest(root: Path = SOURCES) -> str:
+def sources_digest(root: Path | None = None) -> str:
     """Digest of every source file of the workspace (names and contents)."""
+    root = root or SOURCES
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*")):
         if not path.is_file() or "__pycache__" in path.parts or path.suffix == ".pyc":
@@ -173,9 +174,7 @@ def ensure_venv() -> None:
     log(f"creating {VENV.relative_to(REPO)} and installing the pinned dependencies (a few minutes)")
     run_checked([sys.executable, "-m", "venv", str(VENV)])
     env = bootstrap_free_env()
-    run_checked(
-        [str(venv_python()), "-m", "pip", "install", "--quiet", "--no-deps", "-r", str(LOCK_FILE)], env=env
-    )
+    run_checked([str(venv_python()), "-m", "pip", "install", "--quiet", "--no-deps", "-r", str(LOCK_FILE)], env=env)
     run_checked([str(venv_python()), "-m", "pip", "check"], env=env)
     count = fix_cmake_exports()
     log(f"rewrote the Python and numpy include paths in {count} exported CMake files")

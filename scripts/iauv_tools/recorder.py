@@ -49,18 +49,26 @@ def offered_qos(node: Node, topic: str) -> tuple[QoSProfile, list[Qos]]:
     offered = []
     for p in publishers:
         q = p.qos_profile
-        offered.append(Qos(
-            history=QosHistory(int(q.history)), depth=int(q.depth), reliability=QosReliability(int(q.reliability)),
-            durability=QosDurability(int(q.durability)), deadline=QosTime(0, 0), lifespan=QosTime(0, 0),
-            liveliness=QosLiveliness(int(q.liveliness)), liveliness_lease_duration=QosTime(0, 0),
-            avoid_ros_namespace_conventions=False,
-        ))
+        offered.append(
+            Qos(
+                history=QosHistory(int(q.history)),
+                depth=int(q.depth),
+                reliability=QosReliability(int(q.reliability)),
+                durability=QosDurability(int(q.durability)),
+                deadline=QosTime(0, 0),
+                lifespan=QosTime(0, 0),
+                liveliness=QosLiveliness(int(q.liveliness)),
+                liveliness_lease_duration=QosTime(0, 0),
+                avoid_ros_namespace_conventions=False,
+            )
+        )
     return profile, offered
 
 
 class Recorder(Node):
-    def __init__(self, output: Path, topics: list[str], record_all: bool, exclude: str | None,
-                 chunk_seconds: float) -> None:
+    def __init__(
+        self, output: Path, topics: list[str], record_all: bool, exclude: str | None, chunk_seconds: float
+    ) -> None:
         super().__init__("recorder", namespace="iauv_tools")
         self.typestore = stack_typestore()
         self.writer = Writer(output, version=9, storage_plugin=StoragePlugin.MCAP)
@@ -152,8 +160,11 @@ def metadata_text(writer: Writer) -> str:
         "topics_with_message_count": [
             {
                 "topic_metadata": {
-                    "name": c.topic, "type": c.msgtype, "serialization_format": c.ext.serialization_format,
-                    "offered_qos_profiles": dump_qos_v9(c.ext.offered_qos_profiles), "type_description_hash": c.digest,
+                    "name": c.topic,
+                    "type": c.msgtype,
+                    "serialization_format": c.ext.serialization_format,
+                    "offered_qos_profiles": dump_qos_v9(c.ext.offered_qos_profiles),
+                    "type_description_hash": c.digest,
                 },
                 "message_count": writer.counts[c.id],
             }
@@ -161,8 +172,14 @@ def metadata_text(writer: Writer) -> str:
         ],
         "compression_format": "",
         "compression_mode": "",
-        "files": [{"path": name, "starting_time": {"nanoseconds_since_epoch": start},
-                   "duration": {"nanoseconds": duration}, "message_count": count}],
+        "files": [
+            {
+                "path": name,
+                "starting_time": {"nanoseconds_since_epoch": start},
+                "duration": {"nanoseconds": duration},
+                "message_count": count,
+            }
+        ],
         "custom_data": None,
         "ros_distro": "rosbags",
     }

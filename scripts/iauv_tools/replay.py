@@ -47,10 +47,16 @@ def recorded_qos(offered: str) -> QoSProfile:
     if not profiles:
         return QoSProfile(depth=10)
     first = profiles[0]
-    reliability = (ReliabilityPolicy.BEST_EFFORT if str(first.get("reliability")).lower() in ("best_effort", "2")
-                   else ReliabilityPolicy.RELIABLE)
-    durability = (DurabilityPolicy.TRANSIENT_LOCAL if str(first.get("durability")).lower() in ("transient_local", "1")
-                  else DurabilityPolicy.VOLATILE)
+    reliability = (
+        ReliabilityPolicy.BEST_EFFORT
+        if str(first.get("reliability")).lower() in ("best_effort", "2")
+        else ReliabilityPolicy.RELIABLE
+    )
+    durability = (
+        DurabilityPolicy.TRANSIENT_LOCAL
+        if str(first.get("durability")).lower() in ("transient_local", "1")
+        else DurabilityPolicy.VOLATILE
+    )
     depth = max(1, int(first.get("depth") or 10))
     return QoSProfile(depth=depth, reliability=reliability, durability=durability)
 
@@ -90,8 +96,9 @@ class Replayer(Node):
             publisher.publish(message.data)
 
 
-def replay(node: Replayer, folder: Path, topics: set[str], rate: float, stop: dict[str, bool],
-           problems: list[str]) -> tuple[int, list[float]]:
+def replay(
+    node: Replayer, folder: Path, topics: set[str], rate: float, stop: dict[str, bool], problems: list[str]
+) -> tuple[int, list[float]]:
     """One pass over the bag. Returns the number published and each publication's lag behind its
     scheduled instant (s)."""
     lags: list[float] = []
@@ -144,8 +151,7 @@ def main(argv: list[str]) -> int:
     try:
         time.sleep(max(0.0, arguments.delay))  # let subscribers discover the publishers
         while not stop["requested"]:
-            count, pass_lags = replay(node, folder, set(node.publishers_by_topic),
-                                      arguments.rate, stop, problems)
+            count, pass_lags = replay(node, folder, set(node.publishers_by_topic), arguments.rate, stop, problems)
             total += count
             lags += pass_lags
             if not arguments.loop or count == 0:
@@ -158,8 +164,11 @@ def main(argv: list[str]) -> int:
         print(f"scripts/iauv replay: {problem}", file=sys.stderr)
     if lags:
         ms = np.percentile(np.asarray(lags) * 1e3, [50, 99, 100])
-        print(f"replayed {total} messages; lag behind schedule p50 {ms[0]:.2f} ms, p99 {ms[1]:.2f} ms, "
-              f"max {ms[2]:.2f} ms", file=sys.stderr)
+        print(
+            f"replayed {total} messages; lag behind schedule p50 {ms[0]:.2f} ms, p99 {ms[1]:.2f} ms, "
+            f"max {ms[2]:.2f} ms",
+            file=sys.stderr,
+        )
     else:
         print("replayed 0 messages", file=sys.stderr)
     return 0

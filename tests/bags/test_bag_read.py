@@ -60,8 +60,9 @@ def test_a_complete_bag_is_summarised_from_its_footer(complete_bag: Path) -> Non
 
 
 @pytest.mark.parametrize("chunk", range(1, CHUNKS))
-def test_a_bag_cut_after_a_chunk_keeps_every_chunk_before_the_cut(complete_bag: Path, tmp_path: Path,
-                                                                 chunk: int) -> None:
+def test_a_bag_cut_after_a_chunk_keeps_every_chunk_before_the_cut(
+    complete_bag: Path, tmp_path: Path, chunk: int
+) -> None:
     end = chunk_spans(complete_bag)[chunk - 1][1]
     copy = damaged_copy(complete_bag, tmp_path, cut=end)
     summary = summarise(copy)
@@ -72,7 +73,9 @@ def test_a_bag_cut_after_a_chunk_keeps_every_chunk_before_the_cut(complete_bag: 
 
 @pytest.mark.parametrize("fraction", [0.01, 0.5, 0.99])
 def test_a_bag_cut_inside_a_chunk_keeps_the_chunks_before_and_names_the_damage(
-    complete_bag: Path, tmp_path: Path, fraction: float,
+    complete_bag: Path,
+    tmp_path: Path,
+    fraction: float,
 ) -> None:
     start, end = chunk_spans(complete_bag)[3]
     copy = damaged_copy(complete_bag, tmp_path, cut=start + max(1, int(fraction * (end - start))))

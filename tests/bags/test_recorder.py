@@ -26,8 +26,12 @@ PERIODIC = {topic: period for topic, (_, _, period) in TOPICS.items()}
 
 
 def start_recorder(bag: Path, *extra: str) -> subprocess.Popen:
-    return subprocess.Popen([IAUV, "record", "--all", "--use-sim-time", "-o", str(bag), *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return subprocess.Popen(
+        [IAUV, "record", "--all", "--use-sim-time", "-o", str(bag), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
 
 
 def start_source(duration: float, speed: float, progress: Path | None = None) -> subprocess.Popen:
@@ -81,8 +85,10 @@ def test_the_bag_is_rosbag2_version_9_mcap_with_our_schemas(long_recording: tupl
     info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert info["version"] == 9 and info["storage_identifier"] == "mcap"
     assert {t["topic_metadata"]["serialization_format"] for t in info["topics_with_message_count"]} == {"cdr"}
-    qos = {t["topic_metadata"]["name"]: t["topic_metadata"]["offered_qos_profiles"][0]
-           for t in info["topics_with_message_count"]}
+    qos = {
+        t["topic_metadata"]["name"]: t["topic_metadata"]["offered_qos_profiles"][0]
+        for t in info["topics_with_message_count"]
+    }
     assert qos["/src/camera/image_raw"]["reliability"] == "best_effort"
     assert qos["/src/robot_description"]["durability"] == "transient_local"
     with (bag / info["relative_file_paths"][0]).open("rb") as stream:
@@ -180,19 +186,49 @@ def test_bag_info_and_replay_reject_what_is_not_a_bag(tmp_path: Path, make: str)
 
 
 def test_replay_publishes_every_message_with_its_recorded_spacing(
-    long_recording: tuple[Path, dict[str, int], str], tmp_path: Path,
+    long_recording: tuple[Path, dict[str, int], str],
+    tmp_path: Path,
 ) -> None:
     """Replay ten seconds' worth (--rate 6 of the 60 s bag), re-record it, compare."""
     bag, published, _ = long_recording
     again = tmp_path / "again"
-    recorder = subprocess.Popen([IAUV, "record", "-o", str(again), "/src/imu/data", "/src/camera/image_raw",
-                                 "/replayed/phase", "/src/robot_description"],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    recorder = subprocess.Popen(
+        [
+            IAUV,
+            "record",
+            "-o",
+            str(again),
+            "/src/imu/data",
+            "/src/camera/image_raw",
+            "/replayed/phase",
+            "/src/robot_description",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     time.sleep(3.0)
-    replay = subprocess.run([IAUV, "replay", str(bag), "--rate", "6", "--delay", "2",
-                             "--topics", "/src/imu/data", "/src/camera/image_raw", "/src/mission/phase",
-                             "/src/robot_description", "--remap", "/src/mission/phase:=/replayed/phase"],
-                            capture_output=True, text=True, timeout=120)
+    replay = subprocess.run(
+        [
+            IAUV,
+            "replay",
+            str(bag),
+            "--rate",
+            "6",
+            "--delay",
+            "2",
+            "--topics",
+            "/src/imu/data",
+            "/src/camera/image_raw",
+            "/src/mission/phase",
+            "/src/robot_description",
+            "--remap",
+            "/src/mission/phase:=/replayed/phase",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert replay.returncode == 0, replay.stderr
     time.sleep(1.0)
     stop(recorder)

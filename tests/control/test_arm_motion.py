@@ -45,7 +45,9 @@ def test_a_free_axis_lets_the_hand_follow_an_object_passing_beside_the_vehicle(r
             x = -vertical
             y = (palm if free else roll)[:, 1] - x * ((palm if free else roll)[:, 1] @ x)
             y /= np.linalg.norm(y)
-            goal = robot.base_to_arm.actInv(pin.SE3(robot.base_to_arm.rotation @ np.column_stack([x, y, np.cross(x, y)]), target))
+            goal = robot.base_to_arm.actInv(
+                pin.SE3(robot.base_to_arm.rotation @ np.column_stack([x, y, np.cross(x, y)]), target)
+            )
             twist = np.concatenate([robot.base_to_arm.rotation.T @ np.array([-0.25, 0.0, 0.0]), np.zeros(3)])
             q, _, _, _ = clik.step(q, goal, twist, 0.01, vertical if free else None)
             if k > 50:
@@ -57,8 +59,14 @@ def test_a_free_axis_lets_the_hand_follow_an_object_passing_beside_the_vehicle(r
 
 
 def test_joint_pid_gains_scale_with_inertia_and_respect_the_floor_and_saturation() -> None:
-    gains = JointPidGains(bandwidth=1.5, damping_ratio=0.8, integral_ratio=0.25, integral_limit=30.0, armature=0.0,
-                          inertia_floor=(0.0, 0.3))
+    gains = JointPidGains(
+        bandwidth=1.5,
+        damping_ratio=0.8,
+        integral_ratio=0.25,
+        integral_limit=30.0,
+        armature=0.0,
+        inertia_floor=(0.0, 0.3),
+    )
     pid = JointPid(gains, np.array([50.0, 50.0]), 0.01)
     omega = 2.0 * np.pi * 1.5
     torque = pid.effort(np.array([2.0, 0.01]), np.array([0.01, 0.01]), np.zeros(2))

@@ -89,8 +89,12 @@ def test_jacobian_maps_body_velocity_to_ned_rates() -> None:
 
 def test_vehicle_state_converts_enu_flu_to_ned_frd() -> None:
     yaw = 0.3  # ENU yaw to the left = NED yaw to the right, negative
-    state = VehicleState(np.array([1.0, 2.0, -3.0]), np.array([0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]),
-                         np.array([0.5, 0.1, 0.2]), np.array([0.0, 0.0, 0.4]))
+    state = VehicleState(
+        np.array([1.0, 2.0, -3.0]),
+        np.array([0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]),
+        np.array([0.5, 0.1, 0.2]),
+        np.array([0.0, 0.0, 0.4]),
+    )
     eta, nu = state.ned()
     assert eta == pytest.approx([1.0, -2.0, 3.0, 0.0, 0.0, -yaw])
     assert nu == pytest.approx([0.5, -0.1, -0.2, 0.0, 0.0, -0.4])
@@ -180,8 +184,9 @@ def test_finger_kinematics_agree_with_the_urdf(robot: RobotModel) -> None:
         assert math.atan2(tip.rotation[1, 0], tip.rotation[0, 0]) == pytest.approx(fk.fingertip_angle(angles, g))
         assert fk.angles_for_tip_pose(tip.translation[:2], fk.fingertip_angle(angles, g), g) == pytest.approx(angles)
         step = 1e-7
-        numeric = np.column_stack([(fk.fingertip_position(angles + step * e, g) - fk.fingertip_position(angles, g)) / step
-                                   for e in np.eye(2)])
+        numeric = np.column_stack(
+            [(fk.fingertip_position(angles + step * e, g) - fk.fingertip_position(angles, g)) / step for e in np.eye(2)]
+        )
         assert fk.jacobian(angles, g) == pytest.approx(numeric, abs=1e-6)
 
 

@@ -15,8 +15,11 @@ import pytest
 from tests.support.missions import MissionRunner
 
 
-@pytest.fixture(scope="session", params=[("ideal", 0.1), ("ideal", 0.2), ("ideal", 0.25), ("noisy", 0.1), ("noisy", 0.25)],
-                ids=lambda p: f"{p[0]}-{p[1]}")
+@pytest.fixture(
+    scope="session",
+    params=[("ideal", 0.1), ("ideal", 0.2), ("ideal", 0.25), ("noisy", 0.1), ("noisy", 0.25)],
+    ids=lambda p: f"{p[0]}-{p[1]}",
+)
 def mission(request: pytest.FixtureRequest, missions: MissionRunner) -> dict[str, Any]:
     return missions(*request.param)
 

@@ -16,8 +16,9 @@ def mission(*arguments: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([IAUV, "mission", *arguments], capture_output=True, text=True, timeout=120)
 
 
-@pytest.mark.parametrize("speed, message", [("-0.1", "must be in (0, 0.5]"), ("5", "must be in (0, 0.5]"),
-                                            ("fast", "invalid float value")])
+@pytest.mark.parametrize(
+    "speed, message", [("-0.1", "must be in (0, 0.5]"), ("5", "must be in (0, 0.5]"), ("fast", "invalid float value")]
+)
 def test_a_bad_speed_is_refused(tmp_path: Path, speed: str, message: str) -> None:
     result = mission("--speed", speed, "--out", str(tmp_path / "out"))
     assert result.returncode == 2 and message in result.stderr
@@ -29,9 +30,15 @@ def test_a_missing_config_is_refused(tmp_path: Path) -> None:
     assert result.returncode == 2 and "no such file" in result.stderr
 
 
-@pytest.mark.parametrize("text, message", [("nodes: [unclosed", "not valid YAML"), ("- a list", "expected a mapping"),
-                                           ("bogus: 1", "unknown sections ['bogus']"),
-                                           ("mission: {phases: {seen_frame: 3}}", "mission.phases")])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("nodes: [unclosed", "not valid YAML"),
+        ("- a list", "expected a mapping"),
+        ("bogus: 1", "unknown sections ['bogus']"),
+        ("mission: {phases: {seen_frame: 3}}", "mission.phases"),
+    ],
+)
 def test_a_malformed_config_is_refused(tmp_path: Path, text: str, message: str) -> None:
     config = tmp_path / "mission.yaml"
     config.write_text(text)

@@ -35,19 +35,44 @@ def test_replayed_camera_images_give_the_recorded_pose_estimates(missions: Missi
     recorded = estimates(bag)
     assert len(recorded) > 50, "the mission saw the object in too few frames to compare"
     node = subprocess.Popen(
-        [str(INSTALL / "lib" / "iauv_perception" / "pose_estimation"), "--ros-args", "-r", "__ns:=/iauv",
-         "-p", "use_sim_time:=true", "--params-file", str(run["out"] / "params" / "pose_estimation.yaml")],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        [
+            str(INSTALL / "lib" / "iauv_perception" / "pose_estimation"),
+            "--ros-args",
+            "-r",
+            "__ns:=/iauv",
+            "-p",
+            "use_sim_time:=true",
+            "--params-file",
+            str(run["out"] / "params" / "pose_estimation.yaml"),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
     )
     replayed_bag = tmp_path / "replayed"
-    recorder = subprocess.Popen([IAUV, "record", "--use-sim-time", "-o", str(replayed_bag), POSE],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    recorder = subprocess.Popen(
+        [IAUV, "record", "--use-sim-time", "-o", str(replayed_bag), POSE],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         time.sleep(3.0)
         replay = subprocess.run(
-            [IAUV, "replay", str(bag), "--clock", "--rate", "1", "--delay", "2",
-             "--topics", "/iauv/camera/image_raw", "/iauv/camera/camera_info"],
-            capture_output=True, text=True, timeout=300,
+            [
+                IAUV,
+                "replay",
+                str(bag),
+                "--clock",
+                "--rate",
+                "1",
+                "--delay",
+                "2",
+                "--topics",
+                "/iauv/camera/image_raw",
+                "/iauv/camera/camera_info",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=300,
         )
         assert replay.returncode == 0, replay.stderr
         time.sleep(1.0)

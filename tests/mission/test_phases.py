@@ -23,8 +23,17 @@ from iauv_tools.mission.phases import (
     hand_measures,
 )
 
-QUIET = Observation(time=0.0, pose_valid=None, palm_to_object=None, axis_angle=None, axis_offset=None,
-                    height_error=None, finger_forces=(0.0, 0.0, 0.0), force_setpoint=15.0, palm_to_carry=None)
+QUIET = Observation(
+    time=0.0,
+    pose_valid=None,
+    palm_to_object=None,
+    axis_angle=None,
+    axis_offset=None,
+    height_error=None,
+    finger_forces=(0.0, 0.0, 0.0),
+    force_setpoint=15.0,
+    palm_to_carry=None,
+)
 
 
 def at(time: float, **changes: object) -> Observation:

@@ -19,10 +19,23 @@ GPS = np.array([-0.3, 0.0, 0.3])
 
 
 def config(**overrides: float) -> FilterConfig:
-    values = dict(gravity=G, accel_noise=5.886e-3, gyro_noise=1.2217e-3, accel_bias_walk=1e-4, gyro_bias_walk=1e-5,
-                  imu_rate=100.0, orientation_sigma=math.radians(0.1), dvl_sigma=0.001, depth_sigma=0.3, gps_sigma=1.2,
-                  dvl_position=DVL, pressure_position=PRESSURE, gps_position=GPS, initial_position_sigma=0.05,
-                  initial_velocity_sigma=0.05)
+    values = dict(
+        gravity=G,
+        accel_noise=5.886e-3,
+        gyro_noise=1.2217e-3,
+        accel_bias_walk=1e-4,
+        gyro_bias_walk=1e-5,
+        imu_rate=100.0,
+        orientation_sigma=math.radians(0.1),
+        dvl_sigma=0.001,
+        depth_sigma=0.3,
+        gps_sigma=1.2,
+        dvl_position=DVL,
+        pressure_position=PRESSURE,
+        gps_position=GPS,
+        initial_position_sigma=0.05,
+        initial_velocity_sigma=0.05,
+    )
     values.update(overrides)
     return FilterConfig(**values)
 
@@ -51,8 +64,13 @@ class Motion:
         return ImuKinematics(t, self.rotation(t), self.velocity(t))
 
 
-def run(filter_: NavigationFilter, motion: Motion, seconds: float, rng: np.random.Generator | None = None,
-        dropout: tuple[float, float] = (-1.0, -1.0)) -> list[float]:
+def run(
+    filter_: NavigationFilter,
+    motion: Motion,
+    seconds: float,
+    rng: np.random.Generator | None = None,
+    dropout: tuple[float, float] = (-1.0, -1.0),
+) -> list[float]:
     """IMU at 100 Hz (strapdown increments, noise if rng), DVL (silent during `dropout` [s]), pressure
     and GPS at 10 Hz; returns the position errors after each second."""
     c = filter_.config
@@ -89,8 +107,11 @@ def run(filter_: NavigationFilter, motion: Motion, seconds: float, rng: np.rando
 
 def test_noiseless_strapdown_increments_keep_the_estimate_on_the_truth() -> None:
     motion = Motion()
-    f = NavigationFilter(config(accel_noise=1e-4, gyro_noise=1e-5, orientation_sigma=1e-5, dvl_sigma=1e-4,
-                                depth_sigma=1e-3, gps_sigma=0.01))
+    f = NavigationFilter(
+        config(
+            accel_noise=1e-4, gyro_noise=1e-5, orientation_sigma=1e-5, dvl_sigma=1e-4, depth_sigma=1e-3, gps_sigma=0.01
+        )
+    )
     errors = run(f, motion, 20.0)
     assert max(errors) < 2e-3
     assert np.linalg.norm(f.velocity - motion.velocity(20.0)) < 2e-3
@@ -145,8 +166,11 @@ def test_the_dvl_lever_arm_is_taken_at_the_measurement_instant() -> None:
     """While the vehicle's pitch rate changes fast, the DVL 0.2 m under the CG sees omega x r; the
     filter's prediction of it must use the rate at that instant, not the IMU's mean of the last period."""
     motion = Motion()
-    f = NavigationFilter(config(accel_noise=1e-4, gyro_noise=1e-5, orientation_sigma=1e-5, dvl_sigma=1e-4,
-                                depth_sigma=1e-3, gps_sigma=0.01))
+    f = NavigationFilter(
+        config(
+            accel_noise=1e-4, gyro_noise=1e-5, orientation_sigma=1e-5, dvl_sigma=1e-4, depth_sigma=1e-3, gps_sigma=0.01
+        )
+    )
     run(f, motion, 10.0)
     assert f.rejections.dvl == 0
 

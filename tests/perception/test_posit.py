@@ -34,12 +34,16 @@ def random_pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
 
 def visible(rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:
     camera_in_object = -rotation.T @ translation
-    return np.array([n @ (camera_in_object - p) > 0.0 for p, n in zip(OBJECT.marker_positions, OBJECT.marker_normals, strict=True)])
+    return np.array(
+        [n @ (camera_in_object - p) > 0.0 for p, n in zip(OBJECT.marker_positions, OBJECT.marker_normals, strict=True)]
+    )
 
 
 def images(rotation: np.ndarray, translation: np.ndarray, points: np.ndarray) -> np.ndarray:
     camera = points @ rotation.T + translation
-    return np.column_stack([K[0, 0] * camera[:, 0] / camera[:, 2] + K[0, 2], K[1, 1] * camera[:, 1] / camera[:, 2] + K[1, 2]])
+    return np.column_stack(
+        [K[0, 0] * camera[:, 0] / camera[:, 2] + K[0, 2], K[1, 1] * camera[:, 1] / camera[:, 2] + K[1, 2]]
+    )
 
 
 def normalise(pixels: np.ndarray) -> np.ndarray:
@@ -47,7 +51,9 @@ def normalise(pixels: np.ndarray) -> np.ndarray:
 
 
 def errors(rotation, translation, true_rotation, true_translation) -> tuple[float, float]:
-    return float(np.linalg.norm(translation - true_translation)), float(np.linalg.norm(pin.log3(rotation @ true_rotation.T)))
+    return float(np.linalg.norm(translation - true_translation)), float(
+        np.linalg.norm(pin.log3(rotation @ true_rotation.T))
+    )
 
 
 def test_exact_correspondences_give_the_pose_to_1e6() -> None:
@@ -90,7 +96,9 @@ def test_with_half_a_pixel_of_noise_posit_is_within_1_2x_of_solvepnp() -> None:
         assert ok
         pnp_errors.append(errors(cv2.Rodrigues(rvec)[0], tvec.ravel(), rotation, translation))
     posit_median, pnp_median = np.median(posit_errors, axis=0), np.median(pnp_errors, axis=0)
-    print(f"median position error: POSIT {posit_median[0] * 1e3:.2f} mm, solvePnP {pnp_median[0] * 1e3:.2f} mm; "
-          f"median angle error: POSIT {np.degrees(posit_median[1]):.3f} deg, solvePnP {np.degrees(pnp_median[1]):.3f} deg")
+    print(
+        f"median position error: POSIT {posit_median[0] * 1e3:.2f} mm, solvePnP {pnp_median[0] * 1e3:.2f} mm; "
+        f"median angle error: POSIT {np.degrees(posit_median[1]):.3f} deg, solvePnP {np.degrees(pnp_median[1]):.3f} deg"
+    )
     assert posit_median[0] <= 1.2 * pnp_median[0]
     assert posit_median[1] <= 1.2 * pnp_median[1]

@@ -75,7 +75,9 @@ def test_base_contact_and_out_of_reach() -> None:
     assert g.active and g.kind == _core.ContactKind.BASE
     assert g.distance == pytest.approx(0.005 - R_F)
     assert g.normal == pytest.approx([0.0, 0.0, 1.0])
-    far = _core.fingertip_cylinder_geometry([0.01, 0.0, HALF + R_F + 1e-6], [0, 0, -1], [0, 0, 0], IDENTITY3, R_C, HALF, R_F)
+    far = _core.fingertip_cylinder_geometry(
+        [0.01, 0.0, HALF + R_F + 1e-6], [0, 0, -1], [0, 0, 0], IDENTITY3, R_C, HALF, R_F
+    )
     assert not far.active
 
 
@@ -134,12 +136,15 @@ def test_friction_curve_eq19(parameters: _core.ContactParameters) -> None:
 
 @pytest.mark.parametrize("speed", [0.001, 0.02, 0.2, 1.0])
 def test_steady_sliding_friction_is_eq20(parameters: _core.ContactParameters, speed: float) -> None:
-    """At the LuGre steady state z = g(s) s / (sigma0 |s|) the bristles stop and F = -mu(s) f_N s/|s|."""
+    """At the LuGre steady state z = s / r, r = min(sigma0 |s| / g(s), r_max), the bristles stop and
+    F = -mu(s) f_N s/|s| (eq 20). Below the rate cap r_max, z = g s / (sigma0 |s|) exactly; above it (fast
+    sliding, here 1 m/s) the deflection exceeds g / sigma0 and the force saturates at the same value."""
     normal = np.array([0.0, 0.0, 1.0])
     sliding = np.array([speed * 0.6, speed * 0.8, 0.0])
     fn = 12.0
     mu = _core.friction_coefficient(speed, parameters)
-    steady = mu * fn * sliding / (parameters.bristle_stiffness * speed)
+    rate = min(parameters.bristle_stiffness * speed / (mu * fn), parameters.maximum_bristle_rate)
+    steady = sliding / rate
     result = _core.lugre_friction(steady, sliding, normal, fn, parameters)
     assert np.linalg.norm(result.bristle_rate) < 1e-12
     assert np.asarray(result.force) == pytest.approx(-mu * fn * sliding / speed, rel=1e-12)
@@ -151,7 +156,9 @@ def test_sliding_from_rest_converges_to_eq20(parameters: _core.ContactParameters
     fn, speed = 12.0, 0.2
     bristle = np.zeros(3)
     for _ in range(20000):  # 0.2 s of explicit Euler at 1e-5 s
-        bristle = bristle + 1e-5 * np.asarray(_core.lugre_friction(bristle, sliding, normal, fn, parameters).bristle_rate)
+        bristle = bristle + 1e-5 * np.asarray(
+            _core.lugre_friction(bristle, sliding, normal, fn, parameters).bristle_rate
+        )
     mu = _core.friction_coefficient(speed, parameters)
     force = _core.lugre_friction(bristle, sliding, normal, fn, parameters).force
     assert np.asarray(force) == pytest.approx(-mu * fn * sliding / speed, rel=1e-6)
@@ -162,6 +169,7 @@ def test_small_sliding_gives_a_finite_slope_not_chattering(parameters: _core.Con
     normal = np.array([0.0, 0.0, 1.0])
     deflections = np.linspace(-1e-5, 1e-5, 11)
     forces = [
-        _core.lugre_friction(np.array([d, 0.0, 0.0]), np.zeros(3), normal, 10.0, parameters).force[0] for d in deflections
+        _core.lugre_friction(np.array([d, 0.0, 0.0]), np.zeros(3), normal, 10.0, parameters).force[0]
+        for d in deflections
     ]
     assert forces == pytest.approx(-parameters.bristle_stiffness * deflections)

@@ -66,7 +66,7 @@ def test_forward_dynamics_without_fluid_matches_pinocchio_aba() -> None:
         assert np.abs(model.core.acceleration() - expected).max() < 1e-9 * max(1.0, np.abs(expected).max())
 
 
-def vehicle_alone(robot: dict | None = None, **options):
+def vehicle_alone(robot: dict | None = None, **options: object):
     return make_model(robot, manipulator=False, object_enabled=False, contacts=False, **options)
 
 
@@ -79,7 +79,9 @@ def test_a_body_with_zero_net_buoyancy_stays_put() -> None:
     model.advance(10.0)
     state = model.vehicle_state()
     assert np.linalg.norm(state.position) < 1e-9
-    assert np.linalg.norm(pin.log3(pin.Quaternion(state.orientation[3], *state.orientation[:3]).toRotationMatrix())) < 1e-9
+    assert (
+        np.linalg.norm(pin.log3(pin.Quaternion(state.orientation[3], *state.orientation[:3]).toRotationMatrix())) < 1e-9
+    )
 
 
 def test_the_vehicle_alone_rises_at_the_terminal_speed_of_its_excess_buoyancy() -> None:
@@ -100,7 +102,10 @@ def test_the_vehicle_alone_rises_at_the_terminal_speed_of_its_excess_buoyancy() 
 def free_motion_model(damping: bool):
     robot = robot_parameters()
     if not damping:
-        for block in [robot["vehicle"], *(robot["hydrodynamics"][k] for k in ("arm_link", "housing", "tube", "hand", "phalanx"))]:
+        for block in [
+            robot["vehicle"],
+            *(robot["hydrodynamics"][k] for k in ("arm_link", "housing", "tube", "hand", "phalanx")),
+        ]:
             block["linear_damping"] = [0.0] * 6
             block["quadratic_damping"] = [0.0] * 6
         robot["arm"]["joint_damping"] = 0.0
@@ -165,7 +170,9 @@ def test_added_mass_lowers_the_acceleration_by_the_predicted_ratio() -> None:
             thrust = np.linalg.solve(model.core.propeller_matrix(), wrench)
             model.core.set_actuator_state(thrust, np.zeros(0))
             accelerations.append(model.core.acceleration()[axis])
-        assert accelerations[0] / accelerations[1] == pytest.approx(rigid[axis] / (rigid[axis] + added[axis]), rel=1e-12)
+        assert accelerations[0] / accelerations[1] == pytest.approx(
+            rigid[axis] / (rigid[axis] + added[axis]), rel=1e-12
+        )
 
 
 def test_the_object_settles_on_the_floor_at_its_net_weight_over_k_n() -> None:
@@ -195,11 +202,16 @@ def test_integrator_order_of_convergence_on_a_smooth_problem(
 ) -> None:
     """Smooth problem: the whole robot in water with linear damping, gravity and buoyancy, no contact."""
     robot = robot_parameters()
-    for block in [robot["vehicle"], *(robot["hydrodynamics"][k] for k in ("arm_link", "housing", "tube", "hand", "phalanx"))]:
+    for block in [
+        robot["vehicle"],
+        *(robot["hydrodynamics"][k] for k in ("arm_link", "housing", "tube", "hand", "phalanx")),
+    ]:
         block["quadratic_damping"] = [0.0] * 6  # |v| v is only C1
 
     def final_state(step: float, method: str) -> np.ndarray:
-        model = make_model(robot, check_coefficients=False, contacts=False, object_enabled=False, scheme=method, step=step)
+        model = make_model(
+            robot, check_coefficients=False, contacts=False, object_enabled=False, scheme=method, step=step
+        )
         random_state(model, np.random.default_rng(5), speed=speed)
         model.advance(duration)
         return np.concatenate([model.core.q(), model.core.v()])

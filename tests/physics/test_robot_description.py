@@ -13,8 +13,15 @@ from iauv_sim.physics.model import check_hydrodynamic_coefficients
 from tests.support.physics import finger_closing_angles, robot_parameters
 
 CONTRACT_FRAMES = [
-    "base_link", "base_link_frd", "arm_base", "arm_flange", "palm", "camera_optical",
-    "finger_1_tip", "finger_2_tip", "finger_3_tip",
+    "base_link",
+    "base_link_frd",
+    "arm_base",
+    "arm_flange",
+    "palm",
+    "camera_optical",
+    "finger_1_tip",
+    "finger_2_tip",
+    "finger_3_tip",
 ]
 
 

@@ -94,7 +94,9 @@ def test_geodetic_conversion_uses_the_local_radii_of_curvature() -> None:
     assert (latitude - 44.0) * 60.0 == pytest.approx(1000.0 / 1852.0, rel=5e-3)
     assert altitude == -3.0
     _, longitude, _ = local_to_geodetic(1000.0, 0.0, 0.0, 44.0, 9.0)
-    assert (longitude - 9.0) == pytest.approx(math.degrees(1000.0 / (6388838.0 * math.cos(math.radians(44.0)))), rel=1e-4)
+    assert (longitude - 9.0) == pytest.approx(
+        math.degrees(1000.0 / (6388838.0 * math.cos(math.radians(44.0)))), rel=1e-4
+    )
 
 
 def test_gps_loses_its_fix_under_water_only_when_asked() -> None:
@@ -126,7 +128,9 @@ def test_imu_orientation_noise_has_the_configured_sigma_per_axis() -> None:
         conjugate = np.array([-truth[0], -truth[1], -truth[2], truth[3]])
         x, y, z, w = conjugate
         bx, by, bz, bw = q
-        error = np.array([w * bx + x * bw + y * bz - z * by, w * by - x * bz + y * bw + z * bx, w * bz + x * by - y * bx + z * bw])
+        error = np.array(
+            [w * bx + x * bw + y * bz - z * by, w * by - x * bz + y * bw + z * bx, w * bz + x * by - y * bx + z * bw]
+        )
         angles.append(2.0 * error)
     assert np.std(angles, axis=0) == pytest.approx([math.radians(0.1)] * 3, rel=0.03)
 

@@ -76,9 +76,16 @@ def rate_of(messages: list) -> float:
 @pytest.mark.parametrize(
     ("topic", "rate"),
     [
-        ("gps/fix", 10.0), ("pressure", 10.0), ("imu/data", 100.0), ("dvl/twist", 10.0),
-        ("camera/image_raw", 10.0), ("camera/camera_info", 10.0), ("joint_states", 100.0),
-        ("gripper/finger_1/wrench", 100.0), ("ground_truth/odom", 100.0), ("/clock", 100.0),
+        ("gps/fix", 10.0),
+        ("pressure", 10.0),
+        ("imu/data", 100.0),
+        ("dvl/twist", 10.0),
+        ("camera/image_raw", 10.0),
+        ("camera/camera_info", 10.0),
+        ("joint_states", 100.0),
+        ("gripper/finger_1/wrench", 100.0),
+        ("ground_truth/odom", 100.0),
+        ("/clock", 100.0),
     ],
 )
 def test_each_sensor_topic_has_its_rate(twenty_seconds: dict, topic: str, rate: float) -> None:
@@ -137,7 +144,11 @@ def test_imu_noise_has_its_sigmas(twenty_seconds: dict) -> None:
         error = quaternion_matrix(odom.pose.pose.orientation).T @ quaternion_matrix(sample.orientation)
         orientation.append([error[2, 1], error[0, 2], error[1, 0]])  # small-angle rotation vector
         w = odom.twist.twist.angular
-        rate.append(np.array([sample.angular_velocity.x - w.x, sample.angular_velocity.y - w.y, sample.angular_velocity.z - w.z]))
+        rate.append(
+            np.array(
+                [sample.angular_velocity.x - w.x, sample.angular_velocity.y - w.y, sample.angular_velocity.z - w.z]
+            )
+        )
     assert np.std(orientation, axis=0) == pytest.approx([imu["orientation_sigma"]] * 3, rel=0.10)
     assert np.std(rate, axis=0) == pytest.approx([imu["gyro_noise_density"] * 10.0] * 3, rel=0.10)
 
@@ -149,7 +160,9 @@ def test_dvl_noise_has_its_sigma(twenty_seconds: dict) -> None:
     errors = []
     for sample in twenty_seconds["dvl/twist"]:
         t = truth[stamp_ns(sample)].twist.twist
-        expected = np.array([t.linear.x, t.linear.y, t.linear.z]) + np.cross([t.angular.x, t.angular.y, t.angular.z], offset)
+        expected = np.array([t.linear.x, t.linear.y, t.linear.z]) + np.cross(
+            [t.angular.x, t.angular.y, t.angular.z], offset
+        )
         v = sample.twist.twist.linear
         errors.append(np.array([v.x, v.y, v.z]) - expected)
         assert sample.twist.covariance[21] == sample.twist.covariance[28] == sample.twist.covariance[35] == -1.0
@@ -176,19 +189,25 @@ def test_each_ticks_sensor_messages_precede_its_joint_states(twenty_seconds: dic
 def test_robot_description_is_latched() -> None:
     with harness() as h:
         simulator = h.simulator()
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        latched = QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+        )
         wait_for(lambda: False, timeout=0.3)  # subscribe well after the description was published
         recorder = h.add(Recorder(h.context, {"robot_description": (String, latched)}))
         assert wait_for(lambda: len(recorder.get("robot_description")) == 1)
         urdf = recorder.get("robot_description")[0].data
-        assert urdf == simulator.model.description.urdf and "<robot name=\"iauv\">" in urdf
+        assert urdf == simulator.model.description.urdf and '<robot name="iauv">' in urdf
 
 
 def ground_truth_run(seed: int, seconds: float = 5.0) -> list[tuple]:
     with harness() as h:
         simulator = h.simulator(seed=seed)
         h.add(StubController(thrust=[10.0, 8.0, 1.0, 30.0, 30.0, -20.0], hold_gain=30.0, context=h.context))
-        recorder = h.add(Recorder(h.context, {"ground_truth/odom": (Odometry, RELIABLE), "ground_truth/object": (Odometry, RELIABLE)}))
+        recorder = h.add(
+            Recorder(
+                h.context, {"ground_truth/odom": (Odometry, RELIABLE), "ground_truth/object": (Odometry, RELIABLE)}
+            )
+        )
         assert wait_for(lambda: simulator.count_subscribers("/iauv/ground_truth/odom") > 0)
         run_simulator(simulator, seconds)
         wait_for(lambda: False, timeout=0.3)
@@ -235,7 +254,9 @@ BAD_COMMANDS = [
 def test_bad_commands_are_rejected_counted_and_never_reach_the_state() -> None:
     with harness() as h:
         simulator = h.simulator(lockstep_wait_for_peers=False, lockstep_timeout=0.01, diagnostics_rate=50.0)
-        recorder = h.add(Recorder(h.context, {"diagnostics": (DiagnosticArray, RELIABLE), "joint_states": (JointState, RELIABLE)}))
+        recorder = h.add(
+            Recorder(h.context, {"diagnostics": (DiagnosticArray, RELIABLE), "joint_states": (JointState, RELIABLE)})
+        )
         publishers = {
             "thrusters/command": recorder.create_publisher(Float64MultiArray, "thrusters/command", RELIABLE),
             "arm/command": recorder.create_publisher(JointState, "arm/command", RELIABLE),

@@ -17,8 +17,16 @@ MissionRunner = Callable[[str, float], dict[str, Any]]
 def run_mission(out: Path, speed: float, sensors: str) -> dict[str, Any]:
     completed = subprocess.run(
         [IAUV, "mission", "--speed", str(speed), "--sensors", sensors, "--out", str(out), "--quiet"],
-        capture_output=True, text=True, timeout=600,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     metrics = json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").is_file() else {}
-    return {"returncode": completed.returncode, "stderr": completed.stderr, "metrics": metrics, "out": out,
-            "speed": speed, "sensors": sensors}
+    return {
+        "returncode": completed.returncode,
+        "stderr": completed.stderr,
+        "metrics": metrics,
+        "out": out,
+        "speed": speed,
+        "sensors": sensors,
+    }

@@ -42,8 +42,9 @@ def make_model(
 
 
 def at_rest(position: np.ndarray | None = None) -> RigidBodyState:
-    return RigidBodyState(ZERO3.copy() if position is None else np.asarray(position, float), IDENTITY.copy(), ZERO3.copy(),
-                          ZERO3.copy())
+    return RigidBodyState(
+        ZERO3.copy() if position is None else np.asarray(position, float), IDENTITY.copy(), ZERO3.copy(), ZERO3.copy()
+    )
 
 
 def finger_closing_angles(robot: dict[str, Any], object_radius: float) -> tuple[float, float]:

@@ -51,23 +51,37 @@ class Rehearsal:
 def in_view(camera: pin.SE3, point: np.ndarray, horizontal_fov: float, aspect: float, max_range: float) -> bool:
     """The point in the field of view, at a range where the markers are big enough to be found."""
     p = camera.actInv(point)
-    if not 0.05 < p[2] or np.linalg.norm(p) > max_range:
+    if not p[2] > 0.05 or np.linalg.norm(p) > max_range:
         return False
     half_w = math.tan(0.5 * horizontal_fov)
     return abs(p[0] / p[2]) <= half_w and abs(p[1] / p[2]) <= half_w * aspect
 
 
-def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: dict | None = None,
-             object_xy: tuple[float, float] = (3.0, 0.45), object_z: float = -0.6, duration: float = 40.0,
-             grip_delay: float | None = None, period: float = 0.01, max_range: float = 1.7) -> Rehearsal:
+def rehearse(
+    speed: float,
+    arm_overrides: dict | None = None,
+    phase_overrides: dict | None = None,
+    object_xy: tuple[float, float] = (3.0, 0.45),
+    object_z: float = -0.6,
+    duration: float = 40.0,
+    grip_delay: float | None = None,
+    period: float = 0.01,
+    max_range: float = 1.7,
+) -> Rehearsal:
     control = load_defaults("iauv_control", "control")
     if grip_delay is None:  # the fingers close from close_delay for close_time, then squeeze
         g = control["gripper"]
         grip_delay = float(g["close_delay"]) + float(g["close_time"]) + float(g["squeeze_time"])
     a = {**control["arm"], **(arm_overrides or {})}
     robot = RobotModel(make_model().description.urdf)
-    gains = ClikGains(float(a["clik_position_gain"]), float(a["clik_orientation_gain"]), float(a["clik_damping"]),
-                      float(a["null_space_gain"]), float(a["max_joint_speed"]), float(a["joint_limit_gain"]))
+    gains = ClikGains(
+        float(a["clik_position_gain"]),
+        float(a["clik_orientation_gain"]),
+        float(a["clik_damping"]),
+        float(a["null_space_gain"]),
+        float(a["max_joint_speed"]),
+        float(a["joint_limit_gain"]),
+    )
     motion = arm_motion(a)
     reference = ArmReference(robot, Clik(robot, gains, "palm"), motion, period)
     obj = load_defaults("iauv_sim", "object")["object"]
@@ -77,8 +91,9 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
     grasp = grasp_geometry(plan.positions, plan.normals, float(control["gripper"]["fingertip_radius"]), robot.fingers)
     settings = PhaseSettings(**{k: v for k, v in (phase_overrides or {}).items()})
     machine = PhaseMachine(settings)
-    profile = SpeedProfile(speed, float(control["reference"]["acceleration_time"]),
-                           float(control["reference"]["jerk_fraction"]))
+    profile = SpeedProfile(
+        speed, float(control["reference"]["acceleration_time"]), float(control["reference"]["jerk_fraction"])
+    )
     world_from_object = pin.SE3(np.eye(3), np.array([object_xy[0], object_xy[1], object_z]))
     q = robot.configuration({f"arm_joint_{k + 1}": v for k, v in enumerate(motion.rest)})
     camera_info = load_defaults("iauv_sim", "scenario")["sensors"]["camera"]
@@ -97,8 +112,16 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
         world_from_base = pin.SE3(np.eye(3), np.array([distance, 0.0, 0.0]))
         twist = np.array([surge, 0.0, 0.0, 0.0, 0.0, 0.0])
         phase = machine.phase
-        target = reference.update(now, phase, machine.phase_start, q, world_from_base, twist,
-                                  world_from_object if seen_object else None, grasp)
+        target = reference.update(
+            now,
+            phase,
+            machine.phase_start,
+            q,
+            world_from_base,
+            twist,
+            world_from_object if seen_object else None,
+            grasp,
+        )
         q = target.q
         flange = robot.placement(q, "arm_flange")
         name = PHASES[phase]
@@ -117,9 +140,14 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
             grasp_offset = max(grasp_offset, float(np.hypot(offset[0], offset[1])))
         frame = k % 10 == 0
         observation = Observation(
-            time=now, pose_valid=visible if frame else None, palm_to_object=measures.distance,
-            axis_angle=measures.axis_angle, axis_offset=measures.axis_offset, height_error=measures.height_error,
-            finger_forces=(10.0, 10.0, 10.0) if gripped or phase > GRASPING else (0.0, 0.0, 0.0), force_setpoint=10.0,
+            time=now,
+            pose_valid=visible if frame else None,
+            palm_to_object=measures.distance,
+            axis_angle=measures.axis_angle,
+            axis_offset=measures.axis_offset,
+            height_error=measures.height_error,
+            finger_forces=(10.0, 10.0, 10.0) if gripped or phase > GRASPING else (0.0, 0.0, 0.0),
+            force_setpoint=10.0,
             palm_to_carry=float(np.linalg.norm(palm_base.translation - motion.carry_position)),
         )
         seen_object = seen_object or (frame and visible)
@@ -127,9 +155,19 @@ def rehearse(speed: float, arm_overrides: dict | None = None, phase_overrides: d
         if machine.phase == GRASPING and at_grasp is None:
             at_grasp = float(world_from_object.translation[0] - (world_from_base * robot.base_to_arm).translation[0])
         if frame:
-            samples.append({"time": now, "phase": PHASES[machine.phase], "q": robot.arm_positions(q).tolist(),
-                            "palm": (world_from_base * palm_base).translation.tolist(), "visible": visible, "measures": measures,
-                            "clik_error": float(np.linalg.norm(flange.translation - target.flange.translation))})
+            samples.append(
+                {
+                    "time": now,
+                    "phase": PHASES[machine.phase],
+                    "q": robot.arm_positions(q).tolist(),
+                    "palm": (world_from_base * palm_base).translation.tolist(),
+                    "visible": visible,
+                    "measures": measures,
+                    "clik_error": float(np.linalg.norm(flange.translation - target.flange.translation)),
+                }
+            )
         if machine.phase in (COMPLETED, ABORTED):
             break
-    return Rehearsal(machine.history, PHASES[machine.phase], errors, margin, seen_until, at_grasp, grasp_offset, samples)
+    return Rehearsal(
+        machine.history, PHASES[machine.phase], errors, margin, seen_until, at_grasp, grasp_offset, samples
+    )

@@ -21,12 +21,22 @@ from iauv_perception.pose_estimation_node import PoseEstimation
 from tests.support.ros_harness import Harness
 
 IDEAL_SIMULATOR = {
-    "sensors.gps.horizontal_sigma": 0.0, "sensors.gps.vertical_sigma": 0.0, "sensors.pressure.depth_sigma": 0.0,
-    "sensors.imu.orientation_sigma": 0.0, "sensors.imu.gyro_noise_density": 0.0,
-    "sensors.imu.accel_noise_density": 0.0, "sensors.dvl.velocity_sigma": 0.0,
+    "sensors.gps.horizontal_sigma": 0.0,
+    "sensors.gps.vertical_sigma": 0.0,
+    "sensors.pressure.depth_sigma": 0.0,
+    "sensors.imu.orientation_sigma": 0.0,
+    "sensors.imu.gyro_noise_density": 0.0,
+    "sensors.imu.accel_noise_density": 0.0,
+    "sensors.dvl.velocity_sigma": 0.0,
 }
-IDEAL_NAVIGATION = {"gps_sigma": 0.01, "depth_sigma": 0.001, "dvl_sigma": 1e-4, "orientation_sigma": 1e-5,
-                    "accel_noise": 1e-4, "gyro_noise": 1e-5}
+IDEAL_NAVIGATION = {
+    "gps_sigma": 0.01,
+    "depth_sigma": 0.001,
+    "dvl_sigma": 1e-4,
+    "orientation_sigma": 1e-5,
+    "accel_noise": 1e-4,
+    "gyro_noise": 1e-5,
+}
 
 
 class PhasePublisher(Node):
@@ -46,14 +56,22 @@ def overrides(values: dict[str, Any]) -> list[Parameter]:
     return [Parameter(name, value=value) for name, value in values.items()]
 
 
-def start_stack(h: Harness, phase: int, simulator: dict[str, Any] | None = None, ideal: bool = True,
-                vehicle: dict[str, Any] | None = None, arm: dict[str, Any] | None = None) -> dict[str, Node]:
+def start_stack(
+    h: Harness,
+    phase: int,
+    simulator: dict[str, Any] | None = None,
+    ideal: bool = True,
+    vehicle: dict[str, Any] | None = None,
+    arm: dict[str, Any] | None = None,
+) -> dict[str, Node]:
     """Simulator (lockstep), navigation, pose estimation, grasp planner, the three controllers and a phase
     publisher."""
     nodes: dict[str, Node] = {}
     nodes["simulator"] = h.simulator(**({**IDEAL_SIMULATOR} if ideal else {}), **(simulator or {}))
     context = h.context
-    nodes["navigation"] = h.add(Navigation(context=context, parameter_overrides=overrides(IDEAL_NAVIGATION if ideal else {})))
+    nodes["navigation"] = h.add(
+        Navigation(context=context, parameter_overrides=overrides(IDEAL_NAVIGATION if ideal else {}))
+    )
     nodes["grasp_planner"] = h.add(GraspPlanner(context=context))
     nodes["pose_estimation"] = h.add(PoseEstimation(context=context))
     nodes["vehicle"] = h.add(VehicleControllerNode(context=context, parameter_overrides=overrides(vehicle or {})))

@@ -48,7 +48,8 @@ class StubController(Node):
         if self.hold is None:
             self.hold = dict(position)
         return [
-            constant - self.hold_gain * (position[j] - self.hold[j]) - 0.2 * self.hold_gain * velocity[j] for j in joints
+            constant - self.hold_gain * (position[j] - self.hold[j]) - 0.2 * self.hold_gain * velocity[j]
+            for j in joints
         ]
 
     def on_tick(self, state: JointState) -> None:

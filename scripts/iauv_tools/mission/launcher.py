@@ -28,9 +28,10 @@ class NodeProcess:
 
     def start(self, env: dict[str, str]) -> None:
         self.log.parent.mkdir(parents=True, exist_ok=True)
-        self.handle = open(self.log, "w")
-        self.process = subprocess.Popen(self.command, stdout=self.handle, stderr=subprocess.STDOUT, env=env,
-                                        start_new_session=True)
+        self.handle = open(self.log, "w")  # noqa: SIM115 - the process writes it until stop()
+        self.process = subprocess.Popen(
+            self.command, stdout=self.handle, stderr=subprocess.STDOUT, env=env, start_new_session=True
+        )
 
     def exit_code(self) -> int | None:
         return None if self.process is None else self.process.poll()
@@ -63,8 +64,14 @@ def write_parameters(path: Path, node: str, parameters: dict[str, Any]) -> Path:
 
 
 def node_process(package: str, executable: str, node: str, parameter_file: Path | None, logs: Path) -> NodeProcess:
-    command = [str(environment.INSTALL / "lib" / package / executable), "--ros-args", "-r", f"__ns:={NAMESPACE}",
-               "-p", "use_sim_time:=true"]
+    command = [
+        str(environment.INSTALL / "lib" / package / executable),
+        "--ros-args",
+        "-r",
+        f"__ns:={NAMESPACE}",
+        "-p",
+        "use_sim_time:=true",
+    ]
     if parameter_file is not None:
         command += ["--params-file", str(parameter_file)]
     return NodeProcess(node, command, logs / f"{node}.log")

@@ -36,8 +36,15 @@ class PhaseSettings:
     slip_time: float = 0.5  # [s] held
     carried_distance: float = 0.03  # [m] palm to its carry position: the arm reached its final configuration
     carried_time: float = 0.5  # [s]
-    timeouts: dict[str, float] = field(default_factory=lambda: {
-        "NAVIGATION": 60.0, "TRACKING": 40.0, "POSITIONING": 15.0, "GRASPING": 10.0, "LIFTING": 15.0})
+    timeouts: dict[str, float] = field(
+        default_factory=lambda: {
+            "NAVIGATION": 60.0,
+            "TRACKING": 40.0,
+            "POSITIONING": 15.0,
+            "GRASPING": 10.0,
+            "LIFTING": 15.0,
+        }
+    )
 
 
 @dataclass(frozen=True)
@@ -134,8 +141,12 @@ class PhaseMachine:
         elif self.phase == TRACKING and o.palm_to_object is not None and o.palm_to_object <= s.threshold_distance:
             self.enter(t, POSITIONING, f"gripper within {s.threshold_distance:.2f} m of the object")
         elif self.phase == POSITIONING:
-            aligned = (o.axis_angle is not None and o.axis_angle <= s.aligned_angle and o.axis_offset <= s.aligned_offset
-                       and abs(o.height_error) <= s.aligned_height)
+            aligned = (
+                o.axis_angle is not None
+                and o.axis_angle <= s.aligned_angle
+                and o.axis_offset <= s.aligned_offset
+                and abs(o.height_error) <= s.aligned_height
+            )
             if self.held(aligned, t, s.aligned_time):
                 self.enter(t, GRASPING, "hand over the object and aligned with its axis")
         elif self.phase == GRASPING:

@@ -7,6 +7,7 @@ shuts everything down; the bag, metrics.json and the figures go into the output 
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import signal
@@ -126,35 +127,55 @@ def run(arguments: Any) -> int:
         [sys.executable, "-m", "iauv_tools.recorder", "--all", "-o", str(out / "bag"), "--use-sim-time"],
         logs / "recorder.log",
     )
-    stack = [node_process(package, executable, name, write_parameters(out / "params" / f"{name}.yaml", name,
-                                                                     parameters[name]), logs)
-             for package, executable, name in STACK]
-    simulator = None if arguments.external_sim else node_process(
-        "iauv_sim", "simulator", "simulator", write_parameters(out / "params" / "simulator.yaml", "simulator",
-                                                               parameters["simulator"]), logs)
-    say = (lambda _: None) if arguments.quiet else (lambda text: print(f"[mission] {text}", file=sys.stderr, flush=True))
+    stack = [
+        node_process(
+            package, executable, name, write_parameters(out / "params" / f"{name}.yaml", name, parameters[name]), logs
+        )
+        for package, executable, name in STACK
+    ]
+    simulator = (
+        None
+        if arguments.external_sim
+        else node_process(
+            "iauv_sim",
+            "simulator",
+            "simulator",
+            write_parameters(out / "params" / "simulator.yaml", "simulator", parameters["simulator"]),
+            logs,
+        )
+    )
+    say = (
+        (lambda _: None) if arguments.quiet else (lambda text: print(f"[mission] {text}", file=sys.stderr, flush=True))
+    )
     say(f"output in {out}")
     # No rclpy signal handlers: SIGINT and SIGTERM become KeyboardInterrupt here (main), and rclpy's
     # handler thread, left running at exit, aborted the process ("terminate called without an active
     # exception").
     rclpy.init(args=["--ros-args", "-p", "use_sim_time:=true"], signal_handler_options=SignalHandlerOptions.NO)
-    sequencer = Sequencer(settings, float(control["gripper"]["fingertip_radius"]), float(control["arm"]["safety_height"]),
-                          float(control["gripper"]["force_setpoint"]), np.asarray(control["arm"]["carry_position"], float),
-                          str(control["odometry_topic"]))
+    sequencer = Sequencer(
+        settings,
+        float(control["gripper"]["fingertip_radius"]),
+        float(control["arm"]["safety_height"]),
+        float(control["gripper"]["force_setpoint"]),
+        np.asarray(control["arm"]["carry_position"], float),
+        str(control["odometry_topic"]),
+    )
     executor = SingleThreadedExecutor()
     executor.add_node(sequencer)
 
     def spin() -> None:
-        try:
+        with contextlib.suppress(ExternalShutdownException):
             executor.spin()
-        except ExternalShutdownException:
-            pass
 
     spinner = threading.Thread(target=spin, daemon=True)
     spinner.start()
     processes: list[NodeProcess] = [recorder, *stack]
-    outcome: dict[str, Any] = {"speed": arguments.speed, "seed": arguments.seed, "sensors": arguments.sensors,
-                               "external_sim": bool(arguments.external_sim)}
+    outcome: dict[str, Any] = {
+        "speed": arguments.speed,
+        "seed": arguments.seed,
+        "sensors": arguments.sensors,
+        "external_sim": bool(arguments.external_sim),
+    }
     started = time.monotonic()
     try:
         for process in processes:
@@ -185,8 +206,11 @@ def run(arguments: Any) -> int:
         "wall_time": time.monotonic() - started,
     }
     (out / "mission.json").write_text(json.dumps(outcome, indent=2))
-    say(f"ended in {outcome['phase']} after {sequencer.sim_time:.1f} s of sim time ({outcome['wall_time']:.0f} s wall): "
-        f"{machine.reason}")
+    say(
+        f"ended in {outcome['phase']} after {sequencer.sim_time:.1f} s of sim time "
+        f"({outcome['wall_time']:.0f} s wall): "
+        f"{machine.reason}"
+    )
     for step in outcome["transitions"]:
         say(f"  {step['time']:7.2f} s  {step['phase']:<11} {step['reason']}")
     if not arguments.no_report:
@@ -212,7 +236,9 @@ def wait_for_nodes(sequencer: Sequencer, names: list[str], timeout: float, proce
     raise RuntimeError(f"nodes not up after {timeout:.0f} s: {sorted(set(names) - present)}")
 
 
-def follow(sequencer: Sequencer, processes: list[NodeProcess], mission: dict[str, Any], say: Any, started: float) -> None:
+def follow(
+    sequencer: Sequencer, processes: list[NodeProcess], mission: dict[str, Any], say: Any, started: float
+) -> None:
     progress_period = float(mission["progress_period"])
     hold = float(mission["post_completion_time"])
     wall_timeout = float(mission["wall_timeout"])

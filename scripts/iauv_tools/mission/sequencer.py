@@ -10,7 +10,6 @@ It never reads ground truth.
 
 from __future__ import annotations
 
-
 import numpy as np
 import pinocchio as pin
 from geometry_msgs.msg import PoseWithCovarianceStamped, WrenchStamped
@@ -42,8 +41,16 @@ def se3_of(position: object, orientation: object) -> pin.SE3:
 
 
 class Sequencer(Node):
-    def __init__(self, settings: PhaseSettings, fingertip_radius: float, safety_height: float, force_setpoint: float,
-                 carry_position: np.ndarray, odometry_topic: str, **node_options: object) -> None:
+    def __init__(
+        self,
+        settings: PhaseSettings,
+        fingertip_radius: float,
+        safety_height: float,
+        force_setpoint: float,
+        carry_position: np.ndarray,
+        odometry_topic: str,
+        **node_options: object,
+    ) -> None:
         super().__init__("mission", namespace="iauv", **node_options)
         self.seen_sigma = settings.seen_sigma
         self.machine = PhaseMachine(settings)
@@ -73,8 +80,9 @@ class Sequencer(Node):
         self.create_subscription(PoseWithCovarianceStamped, "perception/object_pose", self.on_pose, RELIABLE)
         self.create_subscription(CameraInfo, "camera/camera_info", self.on_camera, SENSOR)
         for finger in FINGERS:
-            self.create_subscription(WrenchStamped, f"gripper/{finger}/wrench",
-                                     lambda m, f=finger: self.on_wrench(f, m), SENSOR)
+            self.create_subscription(
+                WrenchStamped, f"gripper/{finger}/wrench", lambda m, f=finger: self.on_wrench(f, m), SENSOR
+            )
         self.create_subscription(JointState, "joint_states", self.on_tick, SENSOR)
 
     @property
@@ -85,8 +93,10 @@ class Sequencer(Node):
         self.robot = RobotModel(message.data)
 
     def on_plan(self, message: GraspPlan) -> None:
-        self.plan = (np.array([vector_of(c.position) for c in message.contacts]),
-                     np.array([vector_of(c.normal) for c in message.contacts]))
+        self.plan = (
+            np.array([vector_of(c.position) for c in message.contacts]),
+            np.array([vector_of(c.normal) for c in message.contacts]),
+        )
 
     def on_odometry(self, message: Odometry) -> None:
         stamp = stamp_ns(message.header.stamp)
@@ -112,9 +122,12 @@ class Sequencer(Node):
             return
         q = self.robot.configuration(dict(zip(joints.name, joints.position, strict=True)))
         camera = se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation) * self.robot.placement_in_base(
-            q, "camera_optical")
+            q, "camera_optical"
+        )
         covariance = np.asarray(message.pose.covariance, dtype=float).reshape(6, 6)
-        self.track.update(stamp * 1e-9, camera, se3_of(message.pose.pose.position, message.pose.pose.orientation), covariance)
+        self.track.update(
+            stamp * 1e-9, camera, se3_of(message.pose.pose.position, message.pose.pose.orientation), covariance
+        )
         self.precise[stamp] = float(np.sqrt(np.max(np.linalg.eigvalsh(covariance[:3, :3])))) <= self.seen_sigma
 
     def on_wrench(self, finger: str, message: WrenchStamped) -> None:
@@ -140,11 +153,16 @@ class Sequencer(Node):
         if pose_valid:  # "seen": a pose, and a precise one
             pose_valid = self.precise.get(tick, False)
         return Observation(
-            time=tick * 1e-9, pose_valid=pose_valid, palm_to_object=measures and measures.distance,
-            axis_angle=measures and measures.axis_angle, axis_offset=measures and measures.axis_offset,
-            height_error=measures and measures.height_error, finger_forces=tuple(self.forces[f] for f in FINGERS),
+            time=tick * 1e-9,
+            pose_valid=pose_valid,
+            palm_to_object=measures and measures.distance,
+            axis_angle=measures and measures.axis_angle,
+            axis_offset=measures and measures.axis_offset,
+            height_error=measures and measures.height_error,
+            finger_forces=tuple(self.forces[f] for f in FINGERS),
             force_setpoint=self.force_setpoint,
-            palm_to_carry=float(np.linalg.norm(palm_base.translation - self.carry_position)), failure=self.failure,
+            palm_to_carry=float(np.linalg.norm(palm_base.translation - self.carry_position)),
+            failure=self.failure,
         )
 
     def answer(self) -> None:
@@ -170,9 +188,15 @@ class Sequencer(Node):
             previous = self.machine.phase
             phase = self.machine.step(self.observe(tick, joints, odometry))
             if phase != previous:
-                self.get_logger().info(f"{self.sim_time:7.2f} s  {PHASES[previous]} -> {PHASES[phase]}: {self.machine.reason}")
-        message = MissionPhase(phase=self.machine.phase, name=PHASES[self.machine.phase], reason=self.machine.reason,
-                               transitions=self.machine.transitions)
+                self.get_logger().info(
+                    f"{self.sim_time:7.2f} s  {PHASES[previous]} -> {PHASES[phase]}: {self.machine.reason}"
+                )
+        message = MissionPhase(
+            phase=self.machine.phase,
+            name=PHASES[self.machine.phase],
+            reason=self.machine.reason,
+            transitions=self.machine.transitions,
+        )
         message.header.stamp = to_stamp(tick)
         message.phase_start = to_stamp(round(self.machine.phase_start * 1e9))
         self.phase_pub.publish(message)

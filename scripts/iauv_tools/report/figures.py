@@ -7,11 +7,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from iauv_tools.report.metrics import AXES, pose_errors  # noqa: E402
-from iauv_tools.report.series import MissionSeries, world_frames  # noqa: E402
+from iauv_tools.report.metrics import AXES, pose_errors
+from iauv_tools.report.series import MissionSeries, world_frames
 
 MARKED_PHASES = ("TRACKING", "POSITIONING", "GRASPING", "LIFTING", "COMPLETED", "ABORTED")
 FINGERS = ("finger 1 (thumb)", "finger 2", "finger 3")

@@ -73,7 +73,9 @@ def estimate_errors(series: MissionSeries) -> np.ndarray:
     errors = []
     for k in range(len(series.estimate_time)):
         q = robot.configuration(dict(zip(series.joint_names, series.joint_positions[index[k]], strict=True)))
-        camera = pin.SE3(rotation_matrix(vehicle.orientation[k]), vehicle.position[k]) * robot.placement_in_base(q, "camera_optical")
+        camera = pin.SE3(rotation_matrix(vehicle.orientation[k]), vehicle.position[k]) * robot.placement_in_base(
+            q, "camera_optical"
+        )
         errors.append(float(np.linalg.norm(camera.actInv(obj.position[k]) - series.estimate_camera_position[k])))
     return np.array(errors)
 
@@ -116,13 +118,17 @@ def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str,
         "min_speed_after_acceleration": float(np.min(surge[after])) if np.any(after) else float("nan"),
         "min_speed_ratio": float(np.min(surge[after]) / context.cruise_speed) if np.any(after) else float("nan"),
         "pose_error": {axis: stats(errors[:, k]) for k, axis in enumerate(AXES)},
-        "navigation_position_error": stats(np.linalg.norm(
-            series.navigation.position - series.vehicle.at(series.navigation.time).position, axis=1))
-        if len(series.navigation.time) else stats(np.zeros(0)),
+        "navigation_position_error": stats(
+            np.linalg.norm(series.navigation.position - series.vehicle.at(series.navigation.time).position, axis=1)
+        )
+        if len(series.navigation.time)
+        else stats(np.zeros(0)),
     }
     # The arm and the thumb, per phase (Figures 29, 30).
     arm_error = series.flange_reference - series.flange_measured
-    thumb_error = series.tip_reference[:, 0, :2] - series.tip_position[:, 0, :2] if len(series.gripper_time) else np.zeros((0, 2))
+    thumb_error = (
+        series.tip_reference[:, 0, :2] - series.tip_position[:, 0, :2] if len(series.gripper_time) else np.zeros((0, 2))
+    )
     per_phase = {}
     for name, t0, t1 in phase_windows(series, end):
         arm_sel = (series.arm_time >= t0) & (series.arm_time < t1)
@@ -145,17 +151,19 @@ def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str,
 
 
 def summary(m: dict[str, Any]) -> list[str]:
-    g, v = m["grasp"], m["vehicle"]
+    g, v, arm, perception = m["grasp"], m["vehicle"], m["arm"]["overall"], m["perception"]
+    held = "held" if g["held_at_end"] else "NOT held"
+    max_force = max(g["finger_force_max"], default=float("nan"))
+    pitch = np.degrees(v["pose_error"]["pitch"]["max_abs"])
     lines = [
-        f"final phase {m['final_phase']} after {m['duration']:.1f} s; object "
-        + ("held" if g["held_at_end"] else "NOT held") + f" at the end, lifted {100 * g['lift_at_end']:.1f} cm "
-        f"(max {100 * g['max_lift']:.1f} cm)",
-        f"fingertip forces max {max(g['finger_force_max'], default=float('nan')):.1f} N (limit {g['force_limit']:.0f} N)",
+        f"final phase {m['final_phase']} after {m['duration']:.1f} s; object {held} at the end, "
+        f"lifted {100 * g['lift_at_end']:.1f} cm (max {100 * g['max_lift']:.1f} cm)",
+        f"fingertip forces max {max_force:.1f} N (limit {g['force_limit']:.0f} N)",
         f"forward speed after the acceleration >= {v['min_speed_after_acceleration']:.3f} m/s "
         f"({100 * v['min_speed_ratio']:.0f}% of {v['cruise_speed']:.2f}); max x-error "
-        f"{100 * v['pose_error']['x']['max_abs']:.2f} cm, max pitch error {np.degrees(v['pose_error']['pitch']['max_abs']):.2f} deg",
-        f"arm position error rms {100 * m['arm']['overall']['rms']:.2f} cm (max {100 * m['arm']['overall']['max_abs']:.2f} cm); "
-        f"pose estimates {m['perception']['frames_with_pose']}/{m['perception']['frames']} frames, median error "
-        f"{1000 * m['perception']['position_error_median']:.1f} mm",
+        f"{100 * v['pose_error']['x']['max_abs']:.2f} cm, max pitch error {pitch:.2f} deg",
+        f"arm position error rms {100 * arm['rms']:.2f} cm (max {100 * arm['max_abs']:.2f} cm); "
+        f"pose estimates {perception['frames_with_pose']}/{perception['frames']} frames, median error "
+        f"{1000 * perception['position_error_median']:.1f} mm",
     ]
     return lines

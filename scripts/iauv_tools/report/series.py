@@ -24,9 +24,19 @@ from iauv_tools.bag_format import stack_typestore
 Array = NDArray[np.float64]
 NAMESPACE = "/iauv/"
 TOPICS = [
-    "ground_truth/odom", "ground_truth/object", "ground_truth/contacts", "navigation/odom", "control/vehicle_reference",
-    "control/arm_state", "control/gripper_state", "mission/phase", "perception/status", "perception/object_pose",
-    "joint_states", "robot_description", "thrusters/command",
+    "ground_truth/odom",
+    "ground_truth/object",
+    "ground_truth/contacts",
+    "navigation/odom",
+    "control/vehicle_reference",
+    "control/arm_state",
+    "control/gripper_state",
+    "mission/phase",
+    "perception/status",
+    "perception/object_pose",
+    "joint_states",
+    "robot_description",
+    "thrusters/command",
 ]
 
 
@@ -67,8 +77,9 @@ class Trajectory:
     def at(self, times: Array) -> Trajectory:
         """Samples at the given times (nearest earlier sample)."""
         index = np.clip(np.searchsorted(self.time, times + 1e-9, side="right") - 1, 0, len(self.time) - 1)
-        return Trajectory(self.time[index], self.position[index], self.orientation[index], self.linear[index],
-                          self.angular[index])
+        return Trajectory(
+            self.time[index], self.position[index], self.orientation[index], self.linear[index], self.angular[index]
+        )
 
 
 @dataclass
@@ -161,7 +172,9 @@ def load_series(bag: Path) -> MissionSeries:
     gripper = sorted(m.get("control/gripper_state", []), key=lambda r: r[0])
 
     def finger_points(attribute: str) -> Array:
-        return np.array([[vector(getattr(f, attribute)) for f in message.fingers] for _, message in gripper]).reshape(-1, 3, 3)
+        return np.array([[vector(getattr(f, attribute)) for f in message.fingers] for _, message in gripper]).reshape(
+            -1, 3, 3
+        )
 
     phases: list[tuple[float, str, str]] = []
     for stamp, message in sorted(m.get("mission/phase", []), key=lambda r: r[0]):
@@ -196,7 +209,9 @@ def load_series(bag: Path) -> MissionSeries:
         pose_valid=np.array([bool(s.valid) for _, s in status], dtype=bool),
         estimate_time=seconds(estimates),
         estimate_camera_position=np.array([vector(e.pose.pose.position) for _, e in estimates]).reshape(-1, 3),
-        estimate_camera_orientation=np.array([quaternion(e.pose.pose.orientation) for _, e in estimates]).reshape(-1, 4),
+        estimate_camera_orientation=np.array([quaternion(e.pose.pose.orientation) for _, e in estimates]).reshape(
+            -1, 4
+        ),
         joint_time=seconds(joints),
         joint_names=list(joints[0][1].name) if joints else [],
         joint_positions=np.array([list(j.position) for _, j in joints]).reshape(len(joints), -1),

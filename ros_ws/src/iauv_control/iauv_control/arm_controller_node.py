@@ -54,32 +54,56 @@ def arm_motion(a: dict) -> ArmMotion:
     watch, carry = np.asarray(a["watch_position"], dtype=float), np.asarray(a["carry_position"], dtype=float)
     if rest.shape != (7,) or watch.shape != (3,) or carry.shape != (3,):
         raise ValueError("arm.rest needs 7 joint angles, arm.watch_position and arm.carry_position 3 coordinates")
-    times = {k: float(a[k]) for k in ("tracking_time", "positioning_time", "descend_time", "lift_time", "carry_time",
-                                       "abort_time")}
+    times = {
+        k: float(a[k])
+        for k in ("tracking_time", "positioning_time", "descend_time", "lift_time", "carry_time", "abort_time")
+    }
     if any(not t > 0.0 for t in times.values()):
         raise ValueError(f"arm trajectory times must be positive: {times}")
-    return ArmMotion(rest=rest, watch_position=watch, carry_position=carry, grasp_station=float(a["grasp_station"]), **times,
-                     lift_height=float(a["lift_height"]),
-                     safety_height=float(a["safety_height"]))
+    return ArmMotion(
+        rest=rest,
+        watch_position=watch,
+        carry_position=carry,
+        grasp_station=float(a["grasp_station"]),
+        **times,
+        lift_height=float(a["lift_height"]),
+        safety_height=float(a["safety_height"]),
+    )
 
 
 class ArmControllerNode(Node):
     def __init__(self, **node_options: object) -> None:
         super().__init__("arm_controller", namespace="iauv", **node_options)
         defaults = load_defaults("iauv_control", "control")
-        p = declare_defaults(self, {k: defaults[k] for k in ("control_period", "wait_for_phase", "odometry_topic", "arm")}
-                             | {"gripper": {"fingertip_radius": defaults["gripper"]["fingertip_radius"]}})
+        p = declare_defaults(
+            self,
+            {k: defaults[k] for k in ("control_period", "wait_for_phase", "odometry_topic", "arm")}
+            | {"gripper": {"fingertip_radius": defaults["gripper"]["fingertip_radius"]}},
+        )
         a = p["arm"]
         self.period = float(p["control_period"])
         self.fingertip_radius = float(p["gripper"]["fingertip_radius"])
         self.motion = arm_motion(a)
-        self.clik_gains = ClikGains(float(a["clik_position_gain"]), float(a["clik_orientation_gain"]),
-                                    float(a["clik_damping"]), float(a["null_space_gain"]), float(a["max_joint_speed"]),
-                                    float(a["joint_limit_gain"]))
-        self.pid = JointPid(JointPidGains(float(a["joint_bandwidth"]), float(a["joint_damping_ratio"]),
-                                          float(a["joint_integral_ratio"]), float(a["joint_integral_limit"]),
-                                          float(a["armature"]), tuple(float(v) for v in a["joint_inertia_floor"])),
-                           np.asarray(a["effort_limit"], dtype=float), self.period)
+        self.clik_gains = ClikGains(
+            float(a["clik_position_gain"]),
+            float(a["clik_orientation_gain"]),
+            float(a["clik_damping"]),
+            float(a["null_space_gain"]),
+            float(a["max_joint_speed"]),
+            float(a["joint_limit_gain"]),
+        )
+        self.pid = JointPid(
+            JointPidGains(
+                float(a["joint_bandwidth"]),
+                float(a["joint_damping_ratio"]),
+                float(a["joint_integral_ratio"]),
+                float(a["joint_integral_limit"]),
+                float(a["armature"]),
+                tuple(float(v) for v in a["joint_inertia_floor"]),
+            ),
+            np.asarray(a["effort_limit"], dtype=float),
+            self.period,
+        )
         self.inertia_feedforward = bool(a["inertia_feedforward"])
         self.last_qdot_ref: np.ndarray | None = None
         self.sync = TickSynchronizer(["navigation"] + (["phase"] if bool(p["wait_for_phase"]) else []))
@@ -111,8 +135,10 @@ class ArmControllerNode(Node):
         self.answer()
 
     def on_plan(self, message: GraspPlan) -> None:
-        self.plan = (np.array([vector_of(c.position) for c in message.contacts]),
-                     np.array([vector_of(c.normal) for c in message.contacts]))
+        self.plan = (
+            np.array([vector_of(c.position) for c in message.contacts]),
+            np.array([vector_of(c.normal) for c in message.contacts]),
+        )
         self.grasp = None
         self.answer()
 
@@ -148,7 +174,9 @@ class ArmControllerNode(Node):
         world_from_base = se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation)
         camera = world_from_base * self.robot.placement_in_base(q, "camera_optical")
         covariance = np.asarray(message.pose.covariance, dtype=float).reshape(6, 6)
-        self.track.update(stamp * 1e-9, camera, se3_of(message.pose.pose.position, message.pose.pose.orientation), covariance)
+        self.track.update(
+            stamp * 1e-9, camera, se3_of(message.pose.pose.position, message.pose.pose.orientation), covariance
+        )
 
     def on_tick(self, message: JointState) -> None:
         stamp = stamp_ns(message.header.stamp)
@@ -176,12 +204,21 @@ class ArmControllerNode(Node):
         qdot = np.array([rates[n] for n in ARM_JOINTS])
         t = odometry.twist.twist
         target = self.reference.update(
-            tick * 1e-9, self.phase, self.phase_start, q, se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation),
-            np.concatenate([vector_of(t.linear), vector_of(t.angular)]), self.track.pose, self.grasp)
+            tick * 1e-9,
+            self.phase,
+            self.phase_start,
+            q,
+            se3_of(odometry.pose.pose.position, odometry.pose.pose.orientation),
+            np.concatenate([vector_of(t.linear), vector_of(t.angular)]),
+            self.track.pose,
+            self.grasp,
+        )
         mass = self.robot.mass_matrix(q)[np.ix_(self.robot.arm_v, self.robot.arm_v)]
         feedforward = None
         if self.inertia_feedforward and self.last_qdot_ref is not None:
-            feedforward = (mass + np.eye(7) * self.pid.gains.armature) @ ((target.qdot - self.last_qdot_ref) / self.period)
+            feedforward = (mass + np.eye(7) * self.pid.gains.armature) @ (
+                (target.qdot - self.last_qdot_ref) / self.period
+            )
         self.last_qdot_ref = target.qdot
         error = self.robot.arm_positions(target.q) - self.robot.arm_positions(q)
         effort = self.pid.effort(np.diag(mass), error, target.qdot - qdot, feedforward)

@@ -115,8 +115,9 @@ class ArmReference:
             return palm_ref.rotation[:, 0]
         return self.arm_from_world(world_from_base).rotation @ np.array([0.0, 0.0, 1.0])
 
-    def frame(self, in_object: bool, world_from_base: pin.SE3, base_twist: Array,
-              world_from_object: pin.SE3) -> tuple[pin.SE3, Array, Array]:
+    def frame(
+        self, in_object: bool, world_from_base: pin.SE3, base_twist: Array, world_from_object: pin.SE3
+    ) -> tuple[pin.SE3, Array, Array]:
         """The frame a trajectory runs in, as arm_base sees it: its placement, the angular velocity
         [rad/s] of the frame and the velocity [m/s] of its origin, both in arm_base axes. The object's
         frame rests in world, so in arm_base it moves with the vehicle; arm_base itself is still."""
@@ -130,8 +131,16 @@ class ArmReference:
     def point_velocity(point: Array, origin: Array, omega: Array, origin_velocity: Array) -> Array:
         return origin_velocity + np.cross(omega, point - origin)
 
-    def follow(self, now: float, goal: pin.SE3, in_object: bool, retarget: float | None, world_from_base: pin.SE3,
-               base_twist: Array, world_from_object: pin.SE3) -> pin.SE3:
+    def follow(
+        self,
+        now: float,
+        goal: pin.SE3,
+        in_object: bool,
+        retarget: float | None,
+        world_from_base: pin.SE3,
+        base_twist: Array,
+        world_from_object: pin.SE3,
+    ) -> pin.SE3:
         """The palm's reference (arm_base) on the trajectory towards `goal`, a pose fixed in its frame
         (the object's or arm_base); sets palm_twist. The blend of eqs 21-23 runs in the goal's frame, so
         that a goal on the object is reached on time however fast the vehicle passes it (blending
@@ -140,25 +149,41 @@ class ArmReference:
         origin = placement.translation
         if retarget is not None:
             palm = self.robot.placement(self.q_ref, "palm")
-            relative = np.concatenate([
-                self.palm_twist[:3] - self.point_velocity(palm.translation, origin, omega, origin_velocity),
-                self.palm_twist[3:] - omega,
-            ])
+            relative = np.concatenate(
+                [
+                    self.palm_twist[:3] - self.point_velocity(palm.translation, origin, omega, origin_velocity),
+                    self.palm_twist[3:] - omega,
+                ]
+            )
             start = placement.actInv(palm)
             rotation = placement.rotation.T
             if self.trajectory is None:
                 self.trajectory = PoseTrajectory(start)
-            self.trajectory.retarget(now, retarget, start, np.concatenate([rotation @ relative[:3], rotation @ relative[3:]]))
+            self.trajectory.retarget(
+                now, retarget, start, np.concatenate([rotation @ relative[:3], rotation @ relative[3:]])
+            )
         pose, twist = self.trajectory.sample(now, goal, np.zeros(6))
         palm_ref = placement * pose
-        self.palm_twist = np.concatenate([
-            placement.rotation @ twist[:3] + self.point_velocity(palm_ref.translation, origin, omega, origin_velocity),
-            placement.rotation @ twist[3:] + omega,
-        ])
+        self.palm_twist = np.concatenate(
+            [
+                placement.rotation @ twist[:3]
+                + self.point_velocity(palm_ref.translation, origin, omega, origin_velocity),
+                placement.rotation @ twist[3:] + omega,
+            ]
+        )
         return palm_ref
 
-    def goal(self, now: float, phase: int, phase_start: float, world_from_base: pin.SE3, base_twist: Array,
-             palm: pin.SE3, world_from_object: pin.SE3, grasp: GraspGeometry) -> tuple[pin.SE3, bool, float | None]:
+    def goal(
+        self,
+        now: float,
+        phase: int,
+        phase_start: float,
+        world_from_base: pin.SE3,
+        base_twist: Array,
+        palm: pin.SE3,
+        world_from_object: pin.SE3,
+        grasp: GraspGeometry,
+    ) -> tuple[pin.SE3, bool, float | None]:
         """This period's goal of the palm: the pose, whether it is in the object's frame (else in
         arm_base), and the duration of a new blend towards it when one starts now."""
         m = self.motion
@@ -168,7 +193,11 @@ class ArmReference:
         if phase == TRACKING:
             target = arm_from_world.act(world_from_object.translation)
             watch = self.watch_point(target)
-            return pin.SE3(looking_along(target - watch, palm.rotation), watch), False, m.tracking_time if fresh else None
+            return (
+                pin.SE3(looking_along(target - watch, palm.rotation), watch),
+                False,
+                m.tracking_time if fresh else None,
+            )
         if phase in (POSITIONING, GRASPING):
             # The object is symmetric about its axis and the arm has no joint about the hand's axis:
             # following the object as the vehicle passes it turns the hand about the object's axis, so
@@ -187,8 +216,9 @@ class ArmReference:
             if fresh:
                 self.lift_stage = 0
                 palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
-                self.goal_fixed = pin.SE3(palm_in_object.rotation,
-                                          palm_in_object.translation + np.array([0.0, 0.0, m.lift_height]))
+                self.goal_fixed = pin.SE3(
+                    palm_in_object.rotation, palm_in_object.translation + np.array([0.0, 0.0, m.lift_height])
+                )
                 return self.goal_fixed, True, m.lift_time
             if self.lift_stage == 0 and now - phase_start < m.lift_time:
                 return self.goal_fixed, True, None
@@ -212,8 +242,17 @@ class ArmReference:
         self.qdot_ref = lam_rate * (self.joint_start - rest)
         self.q_ref = self.robot.with_arm(q_measured, lam * self.joint_start + (1.0 - lam) * rest)
 
-    def update(self, now: float, phase: int, phase_start: float, q_measured: Array, world_from_base: pin.SE3,
-               base_twist: Array, world_from_object: pin.SE3 | None, grasp: GraspGeometry | None) -> ArmTarget:
+    def update(
+        self,
+        now: float,
+        phase: int,
+        phase_start: float,
+        q_measured: Array,
+        world_from_base: pin.SE3,
+        base_twist: Array,
+        world_from_object: pin.SE3 | None,
+        grasp: GraspGeometry | None,
+    ) -> ArmTarget:
         """The references of one control period.
 
         Args:
@@ -232,13 +271,17 @@ class ArmReference:
             if self.trajectory is None:  # the first period in Cartesian space starts a blend
                 self.handled = None
             palm = self.robot.placement(self.q_ref, "palm")
-            goal, in_object, retarget = self.goal(now, phase, phase_start, world_from_base, base_twist, palm,
-                                                  world_from_object, grasp)
+            goal, in_object, retarget = self.goal(
+                now, phase, phase_start, world_from_base, base_twist, palm, world_from_object, grasp
+            )
             palm_ref = self.follow(now, goal, in_object, retarget, world_from_base, base_twist, world_from_object)
-            self.q_ref, self.qdot_ref, _, _ = self.clik.step(self.q_ref, palm_ref, self.palm_twist, self.period,
-                                                              self.free_axis(phase, world_from_base, palm_ref))
+            self.q_ref, self.qdot_ref, _, _ = self.clik.step(
+                self.q_ref, palm_ref, self.palm_twist, self.period, self.free_axis(phase, world_from_base, palm_ref)
+            )
             flange = palm_ref * self.robot.flange_to_palm.inverse()
             lever = flange.translation - palm_ref.translation
-            flange_twist = np.concatenate([self.palm_twist[:3] + np.cross(self.palm_twist[3:], lever), self.palm_twist[3:]])
+            flange_twist = np.concatenate(
+                [self.palm_twist[:3] + np.cross(self.palm_twist[3:], lever), self.palm_twist[3:]]
+            )
         self.handled = phase
         return ArmTarget(self.q_ref.copy(), self.qdot_ref.copy(), flange, flange_twist)

@@ -85,8 +85,9 @@ class Clik:
             gradient[k] = (self.robot.manipulability(self.robot.with_arm(q, moved), self.frame) - base) / step
         return gradient
 
-    def velocity(self, q: Array, goal: pin.SE3, goal_twist: Array,
-                 free_axis: Array | None = None) -> tuple[Array, Array, Array]:
+    def velocity(
+        self, q: Array, goal: pin.SE3, goal_twist: Array, free_axis: Array | None = None
+    ) -> tuple[Array, Array, Array]:
         """Joint velocities of eq 30 at configuration q, and the position and orientation errors.
         With `free_axis` (a unit vector in arm_base) the rotation about it is left free: the task
         drops that component of the angular velocity and of the orientation error (5 of 6 DOF)."""
@@ -94,7 +95,9 @@ class Clik:
         jacobian = self.robot.arm_jacobian(q, self.frame)
         e_p = goal.translation - current.translation
         e_o = quaternion_error(goal.rotation, current.rotation)
-        task = np.concatenate([goal_twist[:3] + self.gains.position * e_p, goal_twist[3:] + self.gains.orientation * e_o])
+        task = np.concatenate(
+            [goal_twist[:3] + self.gains.position * e_p, goal_twist[3:] + self.gains.orientation * e_o]
+        )
         if free_axis is not None:
             basis = perpendicular_basis(np.asarray(free_axis, dtype=float))
             jacobian = np.vstack([jacobian[:3], basis @ jacobian[3:]])
@@ -115,8 +118,9 @@ class Clik:
             qdot *= self.gains.max_joint_speed / peak
         return qdot, e_p, e_o
 
-    def step(self, q_reference: Array, goal: pin.SE3, goal_twist: Array, dt: float,
-             free_axis: Array | None = None) -> tuple[Array, Array, Array, Array]:
+    def step(
+        self, q_reference: Array, goal: pin.SE3, goal_twist: Array, dt: float, free_axis: Array | None = None
+    ) -> tuple[Array, Array, Array, Array]:
         """One period: new arm joint references (integrated qdot, within the joint limits), qdot, e_p, e_o.
 
         Args:

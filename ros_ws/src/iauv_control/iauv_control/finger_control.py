@@ -94,8 +94,13 @@ class FingerForceController:
         else:
             self.force_integral = 0.0
         m = k.apparent_mass
-        command = (m * np.asarray(target_acceleration) + k.damping * (np.asarray(target_velocity) - velocity) + k.stiffness * (np.asarray(target) - position)
-                   + x_f - m * fk.jacobian_rate_times_velocity(q, qdot, g)) / m
+        command = (
+            m * np.asarray(target_acceleration)
+            + k.damping * (np.asarray(target_velocity) - velocity)
+            + k.stiffness * (np.asarray(target) - position)
+            + x_f
+            - m * fk.jacobian_rate_times_velocity(q, qdot, g)
+        ) / m
         # J^-1 by damped least squares near the straight finger
         y = jac.T @ np.linalg.solve(jac @ jac.T + 1e-6 * np.eye(2), command)
         torque = inertia @ y + bias + jac.T @ h_e

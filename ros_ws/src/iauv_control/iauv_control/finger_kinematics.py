@@ -16,8 +16,12 @@ Array = NDArray[np.float64]
 def fingertip_position(q: Array, g: FingerGeometry) -> Array:
     """Origin of D-H frame 9 (the tip sphere's centre) in frame 7 [m], planar (x, y)."""
     t8, t89 = q[0], q[0] + q[1]
-    return np.array([g.proximal_length * math.cos(t8) + g.distal_length * math.cos(t89),
-                     g.proximal_length * math.sin(t8) + g.distal_length * math.sin(t89)])
+    return np.array(
+        [
+            g.proximal_length * math.cos(t8) + g.distal_length * math.cos(t89),
+            g.proximal_length * math.sin(t8) + g.distal_length * math.sin(t89),
+        ]
+    )
 
 
 def fingertip_angle(q: Array, g: FingerGeometry) -> float:
@@ -29,8 +33,12 @@ def jacobian(q: Array, g: FingerGeometry) -> Array:
     """2x2 planar Jacobian d(x, y)/d(theta8, theta9)."""
     t8, t89 = q[0], q[0] + q[1]
     l1, l2 = g.proximal_length, g.distal_length
-    return np.array([[-l1 * math.sin(t8) - l2 * math.sin(t89), -l2 * math.sin(t89)],
-                     [l1 * math.cos(t8) + l2 * math.cos(t89), l2 * math.cos(t89)]])
+    return np.array(
+        [
+            [-l1 * math.sin(t8) - l2 * math.sin(t89), -l2 * math.sin(t89)],
+            [l1 * math.cos(t8) + l2 * math.cos(t89), l2 * math.cos(t89)],
+        ]
+    )
 
 
 def jacobian_rate_times_velocity(q: Array, qdot: Array, g: FingerGeometry) -> Array:
@@ -38,8 +46,12 @@ def jacobian_rate_times_velocity(q: Array, qdot: Array, g: FingerGeometry) -> Ar
     t8, t89 = q[0], q[0] + q[1]
     w8, w89 = qdot[0], qdot[0] + qdot[1]
     l1, l2 = g.proximal_length, g.distal_length
-    return -np.array([l1 * math.cos(t8) * w8**2 + l2 * math.cos(t89) * w89**2,
-                      l1 * math.sin(t8) * w8**2 + l2 * math.sin(t89) * w89**2])
+    return -np.array(
+        [
+            l1 * math.cos(t8) * w8**2 + l2 * math.cos(t89) * w89**2,
+            l1 * math.sin(t8) * w8**2 + l2 * math.sin(t89) * w89**2,
+        ]
+    )
 
 
 def angles_for_tip_pose(position: Array, angle: float, g: FingerGeometry) -> Array:

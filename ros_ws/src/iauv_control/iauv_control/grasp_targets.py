@@ -21,6 +21,8 @@ from iauv_control.decoupling import palm_from_fingertips
 from iauv_control.robot_model import FingerGeometry
 
 Array = NDArray[np.float64]
+DOWNWARD = np.array([0.0, 0.0, -1.0])  # the default approach: from above
+DOWNWARD.setflags(write=False)
 
 
 @dataclass(frozen=True)
@@ -45,8 +47,9 @@ def order_contacts(positions: Array, normals: Array, axis: Array) -> tuple[Array
     return positions[order], normals[order]
 
 
-def fingertip_poses(positions: Array, normals: Array, hand_axis: Array, fingertip_radius: float,
-                    g: FingerGeometry) -> list[pin.SE3]:
+def fingertip_poses(
+    positions: Array, normals: Array, hand_axis: Array, fingertip_radius: float, g: FingerGeometry
+) -> list[pin.SE3]:
     """Desired fingertip frames touching the surface at `positions` with outward `normals`.
 
     The frame's origin is the tip sphere's centre, r_f out along the normal; x = -normal; z = the joint
@@ -65,10 +68,15 @@ def fingertip_poses(positions: Array, normals: Array, hand_axis: Array, fingerti
     return poses
 
 
-def grasp_geometry(positions: Array, normals: Array, fingertip_radius: float, g: FingerGeometry,
-                   approach_axis: Array = np.array([0.0, 0.0, -1.0])) -> GraspGeometry:
+def grasp_geometry(
+    positions: Array,
+    normals: Array,
+    fingertip_radius: float,
+    g: FingerGeometry,
+    approach_axis: Array = DOWNWARD,
+) -> GraspGeometry:
     """Fingertip and palm poses (object frame) for three contacts, the hand coming along approach_axis."""
-    axis = np.asarray(approach_axis, dtype=float)
+    axis = np.array(approach_axis, dtype=float)  # a copy: normalised in place below
     axis /= np.linalg.norm(axis)
     ordered, ordered_normals = order_contacts(np.asarray(positions, float), np.asarray(normals, float), axis)
     tips = fingertip_poses(ordered, ordered_normals, axis, fingertip_radius, g)

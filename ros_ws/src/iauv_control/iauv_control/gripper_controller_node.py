@@ -50,9 +50,16 @@ class GripperControllerNode(Node):
         g = p["gripper"]
         self.period = float(p["control_period"])
         self.settings = g
-        self.gains = FingerGains(float(g["apparent_mass"]), float(g["stiffness"]), float(g["damping"]),
-                                 float(g["force_proportional"]), float(g["force_integral"]), float(g["force_limit"]),
-                                 float(g["contact_threshold"]), float(g["torque_limit"]))
+        self.gains = FingerGains(
+            float(g["apparent_mass"]),
+            float(g["stiffness"]),
+            float(g["damping"]),
+            float(g["force_proportional"]),
+            float(g["force_integral"]),
+            float(g["force_limit"]),
+            float(g["contact_threshold"]),
+            float(g["torque_limit"]),
+        )
         if not 0.0 < float(g["force_setpoint"]) <= self.gains.force_limit:
             raise ValueError("gripper.force_setpoint must be in (0, force_limit]")
         if not 0.0 < float(g["touch_force"]) <= float(g["force_setpoint"]) or not float(g["squeeze_time"]) > 0.0:
@@ -77,8 +84,9 @@ class GripperControllerNode(Node):
         self.create_subscription(GraspPlan, "grasp/plan_object", self.on_plan, LATCHED)
         self.create_subscription(MissionPhase, "mission/phase", self.on_phase, RELIABLE)
         for finger in FINGERS:
-            self.create_subscription(WrenchStamped, f"gripper/{finger}/wrench",
-                                     lambda m, f=finger: self.on_wrench(f, m), SENSOR)
+            self.create_subscription(
+                WrenchStamped, f"gripper/{finger}/wrench", lambda m, f=finger: self.on_wrench(f, m), SENSOR
+            )
         self.create_subscription(JointState, "joint_states", self.on_tick, SENSOR)
 
     def on_description(self, message: String) -> None:
@@ -88,8 +96,10 @@ class GripperControllerNode(Node):
         self.answer()
 
     def on_plan(self, message: GraspPlan) -> None:
-        self.plan = (np.array([vector_of(c.position) for c in message.contacts]),
-                     np.array([vector_of(c.normal) for c in message.contacts]))
+        self.plan = (
+            np.array([vector_of(c.position) for c in message.contacts]),
+            np.array([vector_of(c.normal) for c in message.contacts]),
+        )
         self.contact_targets = None
         self.answer()
 
@@ -137,14 +147,18 @@ class GripperControllerNode(Node):
         if self.phase == MissionPhase.GRASPING or self.phase in CLOSED_PHASES:
             closing = float("inf") if self.phase in CLOSED_PHASES else elapsed - float(self.settings["close_delay"])
             lam, lam_rate = blend(closing, float(self.settings["close_time"]))
-            references = [(lam * open_position + (1 - lam) * target, lam_rate * (open_position - target), zero)
-                          for target, _ in self.contact_targets]
+            references = [
+                (lam * open_position + (1 - lam) * target, lam_rate * (open_position - target), zero)
+                for target, _ in self.contact_targets
+            ]
             angles = [angle for _, angle in self.contact_targets]
             return references, angles, self.grip_force(now)
         if self.phase == MissionPhase.ABORTED and self.release_from is not None:
             lam, lam_rate = blend(elapsed, float(self.settings["open_time"]))
-            references = [(lam * start + (1 - lam) * open_position, lam_rate * (start - open_position), zero)
-                          for start in self.release_from]
+            references = [
+                (lam * start + (1 - lam) * open_position, lam_rate * (start - open_position), zero)
+                for start in self.release_from
+            ]
             return references, [open_angle] * 3, 0.0
         return [(open_position, zero, zero)] * 3, [open_angle] * 3, 0.0
 
@@ -199,14 +213,30 @@ class GripperControllerNode(Node):
             sensed = pin.exp3(np.array([0.0, 0.0, tip_angle])) @ self.wrenches[finger]
             target, target_rate, target_acceleration = references[k]
             approach = np.array([np.cos(angles[k]), np.sin(angles[k])])
-            command = self.controllers[k].update(angles_k, rates_k, inertia, bias[index], target, target_rate,
-                                                 target_acceleration, approach, setpoint, sensed[:2], self.period)
+            command = self.controllers[k].update(
+                angles_k,
+                rates_k,
+                inertia,
+                bias[index],
+                target,
+                target_rate,
+                target_acceleration,
+                approach,
+                setpoint,
+                sensed[:2],
+                self.period,
+            )
             self.in_contact[k] = command.in_contact
             efforts += [float(x) for x in command.torque]
-            fingers.append(FingerState(
-                name=finger, mode=FingerState.MODE_FORCE if command.in_contact and setpoint > 0 else FingerState.MODE_POSITION,
-                force_setpoint=setpoint, force_measured=command.force_measured,
-                joint_torque=[float(x) for x in command.torque]))
+            fingers.append(
+                FingerState(
+                    name=finger,
+                    mode=FingerState.MODE_FORCE if command.in_contact and setpoint > 0 else FingerState.MODE_POSITION,
+                    force_setpoint=setpoint,
+                    force_measured=command.force_measured,
+                    joint_torque=[float(x) for x in command.torque],
+                )
+            )
             tip = fk.fingertip_position(angles_k, self.robot.fingers)
             fingers[-1].tip_reference.x, fingers[-1].tip_reference.y = float(target[0]), float(target[1])
             fingers[-1].tip_position.x, fingers[-1].tip_position.y = float(tip[0]), float(tip[1])

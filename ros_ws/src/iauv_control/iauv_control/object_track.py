@@ -37,7 +37,9 @@ class ObjectTrack:
         self.rejected = 0
         self.restarts = 0
 
-    def update(self, time: float, world_from_camera: pin.SE3, camera_from_object: pin.SE3, covariance: np.ndarray) -> bool:
+    def update(
+        self, time: float, world_from_camera: pin.SE3, camera_from_object: pin.SE3, covariance: np.ndarray
+    ) -> bool:
         """Fuse one estimate; `covariance` is POSIT's 6x6 over (position, rotation vector) in the camera frame.
         Returns False when the estimate is rejected."""
         measured = world_from_camera * camera_from_object

@@ -41,10 +41,16 @@ class RobotModel:
         for frame in ("arm_base", "arm_flange", "palm", "camera_optical", *[f"{f}_tip" for f in FINGERS]):
             if not self.model.existFrame(frame):
                 raise ValueError(f"robot_description has no frame {frame}")
-        self.q_index = {name: self.model.joints[self.model.getJointId(name)].idx_q for name in ARM_JOINTS + FINGER_JOINTS}
-        self.v_index = {name: self.model.joints[self.model.getJointId(name)].idx_v for name in ARM_JOINTS + FINGER_JOINTS}
+        self.q_index = {
+            name: self.model.joints[self.model.getJointId(name)].idx_q for name in ARM_JOINTS + FINGER_JOINTS
+        }
+        self.v_index = {
+            name: self.model.joints[self.model.getJointId(name)].idx_v for name in ARM_JOINTS + FINGER_JOINTS
+        }
         self.arm_v = [self.v_index[n] for n in ARM_JOINTS]
-        self.frames = {name: self.model.getFrameId(name) for name in ("arm_base", "arm_flange", "palm", "camera_optical")}
+        self.frames = {
+            name: self.model.getFrameId(name) for name in ("arm_base", "arm_flange", "palm", "camera_optical")
+        }
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
         self.effort_limit = self.model.effortLimit.copy()
@@ -100,7 +106,8 @@ class RobotModel:
         return self.data.oMf[self.model.getFrameId(frame)].copy()
 
     def arm_jacobian(self, q: Array, frame: str = "arm_flange") -> Array:
-        """6x7 geometric Jacobian of `frame` w.r.t. the arm joints, [v; w] in arm_base axes at the frame's origin (eq 7)."""
+        """6x7 geometric Jacobian of `frame` w.r.t. the arm joints, [v; w] in arm_base axes at the
+        frame's origin (eq 7)."""
         fid = self.model.getFrameId(frame)
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)

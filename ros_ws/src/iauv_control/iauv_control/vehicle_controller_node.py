@@ -1,7 +1,8 @@
 """Vehicle controller node: six SISO PIDs and the thruster allocation (iauv_control.vehicle_control) on
-the navigation's estimate (odometry_topic), following the reference it publishes on control/vehicle_reference: a straight path at
-constant depth with the paper's speed profile (5 s of trapezoidal acceleration, then cruise, never
-stopping), started by the mission's navigation phase; a safe abort ramps the speed down and holds.
+the navigation's estimate (odometry_topic), following the reference it publishes on
+control/vehicle_reference: a straight path at constant depth with the paper's speed profile (5 s of
+trapezoidal acceleration, then cruise, never stopping), started by the mission's navigation phase; a
+safe abort ramps the speed down and holds.
 """
 
 from __future__ import annotations
@@ -15,7 +16,17 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from iauv_control.pid import PidGains
-from iauv_control.ros_support import RELIABLE, SENSOR, declare_defaults, load_defaults, quaternion_of, run_node, stamp_ns, to_stamp, vector_of
+from iauv_control.ros_support import (
+    RELIABLE,
+    SENSOR,
+    declare_defaults,
+    load_defaults,
+    quaternion_of,
+    run_node,
+    stamp_ns,
+    to_stamp,
+    vector_of,
+)
 from iauv_control.thruster_allocation import ThrusterAllocation
 from iauv_control.tick_sync import TickSynchronizer
 from iauv_control.trajectory import SpeedProfile
@@ -25,15 +36,22 @@ from iauv_msgs.msg import MissionPhase
 
 def state_of(message: Odometry) -> VehicleState:
     pose, twist = message.pose.pose, message.twist.twist
-    return VehicleState(vector_of(pose.position), quaternion_of(pose.orientation), vector_of(twist.linear),
-                        vector_of(twist.angular))
+    return VehicleState(
+        vector_of(pose.position), quaternion_of(pose.orientation), vector_of(twist.linear), vector_of(twist.angular)
+    )
 
 
 class VehicleControllerNode(Node):
     def __init__(self, **node_options: object) -> None:
         super().__init__("vehicle_controller", namespace="iauv", **node_options)
-        p = declare_defaults(self, {k: v for k, v in load_defaults("iauv_control", "control").items()
-                                    if k in ("control_period", "wait_for_phase", "odometry_topic", "vehicle", "reference")})
+        p = declare_defaults(
+            self,
+            {
+                k: v
+                for k, v in load_defaults("iauv_control", "control").items()
+                if k in ("control_period", "wait_for_phase", "odometry_topic", "vehicle", "reference")
+            },
+        )
         v, r = p["vehicle"], p["reference"]
         self.period = float(p["control_period"])
         if not self.period > 0.0:
@@ -41,13 +59,22 @@ class VehicleControllerNode(Node):
         vectors = {k: np.asarray(v[k], dtype=float) for k in ("kp", "ki", "kd", "output_limit", "integral_limit")}
         if any(vec.shape != (6,) or np.any(vec < 0.0) for vec in vectors.values()):
             raise ValueError("vehicle gains and limits need 6 values >= 0")
-        gains = PidGains(vectors["kp"], vectors["ki"], vectors["kd"], vectors["output_limit"], vectors["integral_limit"])
+        gains = PidGains(
+            vectors["kp"], vectors["ki"], vectors["kd"], vectors["output_limit"], vectors["integral_limit"]
+        )
         weight = float(v["mass"]) * float(v["gravity"])
-        restoring = RestoringForces(weight, float(v["buoyancy_ratio"]) * weight, np.zeros(3),
-                                    FLIP @ np.asarray(v["centre_of_buoyancy"], dtype=float))
+        restoring = RestoringForces(
+            weight,
+            float(v["buoyancy_ratio"]) * weight,
+            np.zeros(3),
+            FLIP @ np.asarray(v["centre_of_buoyancy"], dtype=float),
+        )
         t = v["thrusters"]
-        allocation = ThrusterAllocation(np.asarray(t["positions"], float).reshape(-1, 3),
-                                        np.asarray(t["directions"], float).reshape(-1, 3), float(t["max_thrust"]))
+        allocation = ThrusterAllocation(
+            np.asarray(t["positions"], float).reshape(-1, 3),
+            np.asarray(t["directions"], float).reshape(-1, 3),
+            float(t["max_thrust"]),
+        )
         self.controller = VehicleController(gains, restoring, allocation)
         self.profile = SpeedProfile(float(r["cruise_speed"]), float(r["acceleration_time"]), float(r["jerk_fraction"]))
         self.heading = float(r["heading"])
@@ -72,8 +99,14 @@ class VehicleControllerNode(Node):
 
     def on_phase(self, message: MissionPhase) -> None:
         now = stamp_ns(message.header.stamp)
-        if message.phase in (MissionPhase.NAVIGATION, MissionPhase.TRACKING, MissionPhase.POSITIONING,
-                             MissionPhase.GRASPING, MissionPhase.LIFTING, MissionPhase.COMPLETED):
+        if message.phase in (
+            MissionPhase.NAVIGATION,
+            MissionPhase.TRACKING,
+            MissionPhase.POSITIONING,
+            MissionPhase.GRASPING,
+            MissionPhase.LIFTING,
+            MissionPhase.COMPLETED,
+        ):
             self.profile.start(now * 1e-9)
         elif message.phase == MissionPhase.ABORTED:
             self.profile.stop(now * 1e-9)
@@ -91,8 +124,9 @@ class VehicleControllerNode(Node):
         direction = np.array([math.cos(self.heading), math.sin(self.heading), 0.0])
         position = np.array([start[0], start[1], self.depth]) + distance * direction
         half = 0.5 * self.heading
-        return VehicleState(position, np.array([0.0, 0.0, math.sin(half), math.cos(half)]),
-                            np.array([speed, 0.0, 0.0]), np.zeros(3))
+        return VehicleState(
+            position, np.array([0.0, 0.0, math.sin(half), math.cos(half)]), np.array([speed, 0.0, 0.0]), np.zeros(3)
+        )
 
     def answer(self) -> None:
         tick = self.sync.ready()
@@ -111,7 +145,8 @@ class VehicleControllerNode(Node):
         pose = message.pose.pose
         pose.position.x, pose.position.y, pose.position.z = (float(x) for x in reference.position)
         pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (
-            float(x) for x in reference.orientation)
+            float(x) for x in reference.orientation
+        )
         message.twist.twist.linear.x = float(reference.linear_velocity[0])
         self.reference_pub.publish(message)
 

@@ -33,6 +33,10 @@ from numpy.typing import NDArray
 from iauv_perception.surfaces import Surface
 
 Array = NDArray[np.float64]
+ORIGIN = np.zeros(3)  # read-only defaults: the object frame's origin and axis
+Z_AXIS = np.array([0.0, 0.0, 1.0])
+ORIGIN.setflags(write=False)
+Z_AXIS.setflags(write=False)
 CONTACTS = 3
 
 
@@ -127,8 +131,8 @@ def step_towards(surface: Surface, index: int, direction: Array, cone: float) ->
 def plan_grasp(
     surface: Surface,
     initial: Array,
-    centre_of_mass: Array = np.zeros(3),
-    axis: Array = np.array([0.0, 0.0, 1.0]),
+    centre_of_mass: Array = ORIGIN,
+    axis: Array = Z_AXIS,
     config: PlannerConfig = PlannerConfig(),
 ) -> GraspPlan:
     """Run the planner from three initial candidate points (object frame; the nearest surface points
@@ -168,5 +172,15 @@ def plan_grasp(
     final = virtual_forces(positions, normals, centre_of_mass, axis, config)
     virtual = np.array([np.linalg.norm(f - (f @ n) * n) for f, n in zip(final, normals, strict=True)])
     q1, q2, q3 = quality(positions, centre_of_mass, axis)
-    return GraspPlan(indices, positions, normals, virtual, q1, q2, q3, converged and bool(np.all(virtual < config.threshold)),
-                     iterations, time.perf_counter() - start)
+    return GraspPlan(
+        indices,
+        positions,
+        normals,
+        virtual,
+        q1,
+        q2,
+        q3,
+        converged and bool(np.all(virtual < config.threshold)),
+        iterations,
+        time.perf_counter() - start,
+    )

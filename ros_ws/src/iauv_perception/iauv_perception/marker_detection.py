@@ -51,8 +51,12 @@ def detect_markers(
         area = float(stats[largest, cv2.CC_STAT_AREA])
         if area < config.minimum_area:
             continue
-        x, y, w, h = (int(stats[largest, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
+        x, y, w, h = (
+            int(stats[largest, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT)
+        )
         blob = (labels[y : y + h, x : x + w] == largest).astype(np.float64)
         moments = cv2.moments(blob, binaryImage=True)
-        found.append(DetectedMarker(name, x + moments["m10"] / moments["m00"], y + moments["m01"] / moments["m00"], area))
+        found.append(
+            DetectedMarker(name, x + moments["m10"] / moments["m00"], y + moments["m01"] / moments["m00"], area)
+        )
     return found

@@ -6,10 +6,11 @@ prediction (strapdown: v' = R (f - b_a) + g, q' = q (x) (w - b_g)); updates come
 orientation (sigma 0.1 deg), the DVL's velocity over ground in its frame, the pressure sensor's depth and
 the GPS's horizontal position (Sola 2017, "Quaternion kinematics for the error-state Kalman filter").
 Each update is gated: an innovation whose Mahalanobis distance exceeds the chi-square quantile is
-rejected as an outlier and counted. A sensor whose `reopen_after`-th measurement in a row fails the gate is no outlier: the
-filter is the one that is wrong (overconfident): its covariance is scaled up (by powers of two) until
-the innovation passes the gate, and the measurement is fused; without this a filter with a tight sigma and no position fix could lock itself out of the DVL
-and dead-reckon on the IMU alone. A sensor that falls silent just stops updating; the prediction
+rejected as an outlier and counted. A sensor whose `reopen_after`-th measurement in a row fails the
+gate is no outlier: the filter is the one that is wrong (overconfident), so its covariance is scaled
+up (by powers of two) until the innovation passes the gate, and the measurement is fused. Without
+this, a filter with a tight sigma and no position fix could lock itself out of the DVL and
+dead-reckon on the IMU alone. A sensor that falls silent just stops updating; the prediction
 carries the estimate (DVL dead reckoning through GPS or pressure dropouts, and so on).
 """
 
@@ -77,10 +78,15 @@ class NavigationFilter:
 
     def __post_init__(self) -> None:
         c = self.config
-        diagonal = np.concatenate([
-            [c.initial_position_sigma**2] * 3, [c.initial_velocity_sigma**2] * 3, [math.radians(5.0) ** 2] * 3,
-            [c.initial_bias_sigma[0] ** 2] * 3, [c.initial_bias_sigma[1] ** 2] * 3,
-        ])
+        diagonal = np.concatenate(
+            [
+                [c.initial_position_sigma**2] * 3,
+                [c.initial_velocity_sigma**2] * 3,
+                [math.radians(5.0) ** 2] * 3,
+                [c.initial_bias_sigma[0] ** 2] * 3,
+                [c.initial_bias_sigma[1] ** 2] * 3,
+            ]
+        )
         self.covariance = np.diag(diagonal)
         self.specific_force = np.array([0.0, 0.0, c.gravity])
 
@@ -174,7 +180,9 @@ class NavigationFilter:
         error (half the change between them) is added to the measurement's variance."""
         c = self.config
         rate = self.angular_velocity + 0.5 * (self.angular_velocity - self.previous_angular_velocity)
-        rate_sigma = max(c.gyro_noise, 0.5 * float(np.linalg.norm(self.angular_velocity - self.previous_angular_velocity)))
+        rate_sigma = max(
+            c.gyro_noise, 0.5 * float(np.linalg.norm(self.angular_velocity - self.previous_angular_velocity))
+        )
         body_velocity = self.rotation.T @ self.velocity
         predicted = body_velocity + np.cross(rate, c.dvl_position)
         h = np.zeros((3, 15))
@@ -219,5 +227,7 @@ def geodetic_to_local(latitude: float, longitude: float, latitude0: float, longi
     s2 = math.sin(phi) ** 2
     meridian = a * (1.0 - e2) / (1.0 - e2 * s2) ** 1.5
     prime_vertical = a / math.sqrt(1.0 - e2 * s2)
-    return (math.radians(longitude - longitude0) * prime_vertical * math.cos(phi),
-            math.radians(latitude - latitude0) * meridian)
+    return (
+        math.radians(longitude - longitude0) * prime_vertical * math.cos(phi),
+        math.radians(latitude - latitude0) * meridian,
+    )

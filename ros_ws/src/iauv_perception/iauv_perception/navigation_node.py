@@ -34,11 +34,18 @@ class Navigation(Node):
                 raise ValueError(f"{name} must be positive")
         self.params = p
         config = FilterConfig(
-            gravity=float(p["gravity"]), accel_noise=float(p["accel_noise"]), gyro_noise=float(p["gyro_noise"]),
-            accel_bias_walk=float(p["accel_bias_walk"]), gyro_bias_walk=float(p["gyro_bias_walk"]),
-            imu_rate=float(p["imu_rate"]), orientation_sigma=float(p["orientation_sigma"]), dvl_sigma=float(p["dvl_sigma"]),
-            depth_sigma=float(p["depth_sigma"]), gps_sigma=float(p["gps_sigma"]),
-            dvl_position=np.asarray(p["dvl_position"], float), pressure_position=np.asarray(p["pressure_position"], float),
+            gravity=float(p["gravity"]),
+            accel_noise=float(p["accel_noise"]),
+            gyro_noise=float(p["gyro_noise"]),
+            accel_bias_walk=float(p["accel_bias_walk"]),
+            gyro_bias_walk=float(p["gyro_bias_walk"]),
+            imu_rate=float(p["imu_rate"]),
+            orientation_sigma=float(p["orientation_sigma"]),
+            dvl_sigma=float(p["dvl_sigma"]),
+            depth_sigma=float(p["depth_sigma"]),
+            gps_sigma=float(p["gps_sigma"]),
+            dvl_position=np.asarray(p["dvl_position"], float),
+            pressure_position=np.asarray(p["pressure_position"], float),
             gps_position=np.asarray(p["gps_position"], float),
             initial_position_sigma=float(p["initial_position_sigma"]),
             initial_velocity_sigma=float(p["initial_velocity_sigma"]),
@@ -69,15 +76,17 @@ class Navigation(Node):
         for _, kind, message in ready:
             if kind == "pressure":
                 depth = (message.fluid_pressure - float(p["atmospheric_pressure"])) / (
-                    float(p["water_density"]) * float(p["gravity"]))
+                    float(p["water_density"]) * float(p["gravity"])
+                )
                 self.filter.update_height(float(p["world_origin_depth"]) - depth)
             elif kind == "dvl":
                 v = message.twist.twist.linear
                 self.filter.update_dvl(np.array([v.x, v.y, v.z]))
                 self.local.update_dvl(np.array([v.x, v.y, v.z]))
             elif kind == "gps" and message.status.status >= NavSatStatus.STATUS_FIX:
-                east, north = geodetic_to_local(message.latitude, message.longitude, float(p["datum_latitude"]),
-                                                float(p["datum_longitude"]))
+                east, north = geodetic_to_local(
+                    message.latitude, message.longitude, float(p["datum_latitude"]), float(p["datum_longitude"])
+                )
                 self.filter.update_gps(east, north)
 
     def on_imu(self, message: Imu) -> None:

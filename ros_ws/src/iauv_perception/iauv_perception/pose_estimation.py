@@ -13,6 +13,8 @@ from iauv_perception.posit import PositError, posit
 
 Array = NDArray[np.float64]
 
+DEFAULT_DETECTOR = DetectorConfig()  # frozen dataclass: safe to share
+
 
 @dataclass(frozen=True)
 class MarkerModel:
@@ -35,7 +37,9 @@ class PoseEstimate:
 
 def project(rotation: Array, translation: Array, points: Array, k: Array) -> Array:
     camera = points @ rotation.T + translation
-    return np.column_stack([k[0, 0] * camera[:, 0] / camera[:, 2] + k[0, 2], k[1, 1] * camera[:, 1] / camera[:, 2] + k[1, 2]])
+    return np.column_stack(
+        [k[0, 0] * camera[:, 0] / camera[:, 2] + k[0, 2], k[1, 1] * camera[:, 1] / camera[:, 2] + k[1, 2]]
+    )
 
 
 def pose_covariance(rotation: Array, translation: Array, points: Array, k: Array, pixel_sigma: float) -> Array:
@@ -55,7 +59,7 @@ def estimate_pose(
     rgb: NDArray[np.uint8],
     k: Array,
     markers: MarkerModel,
-    detector: DetectorConfig = DetectorConfig(),
+    detector: DetectorConfig = DEFAULT_DETECTOR,
     minimum_markers: int = 4,
     pixel_sigma_floor: float = 0.3,
 ) -> tuple[PoseEstimate | None, list[DetectedMarker], str]:

@@ -30,8 +30,9 @@ class PoseEstimation(Node):
             raise ValueError("object.markers needs names, hues and positions of at least four markers")
         self.markers = MarkerModel(list(markers["names"]), [int(h) for h in markers["hues"]], positions)
         d = settings["detector"]
-        self.detector = DetectorConfig(int(d["hue_tolerance"]), int(d["minimum_saturation"]), int(d["minimum_value"]),
-                                       float(d["minimum_area"]))
+        self.detector = DetectorConfig(
+            int(d["hue_tolerance"]), int(d["minimum_saturation"]), int(d["minimum_value"]), float(d["minimum_area"])
+        )
         self.minimum_markers = int(d["minimum_markers"])
         self.pixel_sigma_floor = float(d["pixel_sigma_floor"])
         self.intrinsics: np.ndarray | None = None
@@ -51,8 +52,9 @@ class PoseEstimation(Node):
             status.message = "no camera_info yet"
         else:
             pixels = np.frombuffer(message.data, dtype=np.uint8).reshape(message.height, message.width, 3)
-            estimate, found, reason = estimate_pose(pixels, self.intrinsics, self.markers, self.detector,
-                                                    self.minimum_markers, self.pixel_sigma_floor)
+            estimate, found, reason = estimate_pose(
+                pixels, self.intrinsics, self.markers, self.detector, self.minimum_markers, self.pixel_sigma_floor
+            )
             status.markers_detected = len(found)
             status.marker_ids = [m.name for m in found]
             if estimate is None:

@@ -79,8 +79,15 @@ def sphere(radius: float, points: int = 1091) -> Surface:
     normals = [np.array([0.0, 0.0, 1.0]), np.array([0.0, 0.0, -1.0])]
     for latitude, count in zip(latitudes, 3 * counts, strict=True):
         angles = 2.0 * math.pi * np.arange(count) / count
-        normals += list(np.column_stack([math.cos(latitude) * np.cos(angles), math.cos(latitude) * np.sin(angles),
-                                         np.full(count, math.sin(latitude))]))
+        normals += list(
+            np.column_stack(
+                [
+                    math.cos(latitude) * np.cos(angles),
+                    math.cos(latitude) * np.sin(angles),
+                    np.full(count, math.sin(latitude)),
+                ]
+            )
+        )
     normals_array = np.array(normals)
     spacing = math.pi * radius / (rings + 1)
     return Surface.build("sphere", radius * normals_array, normals_array, spacing)

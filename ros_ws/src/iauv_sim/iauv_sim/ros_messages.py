@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
-from iauv_msgs.msg import Contact as ContactMsg
-from iauv_msgs.msg import ContactArray
 from nav_msgs.msg import Odometry
 from numpy.typing import NDArray
 from sensor_msgs.msg import CameraInfo, Image, JointState
 
+from iauv_msgs.msg import Contact as ContactMsg
+from iauv_msgs.msg import ContactArray
 from iauv_sim.physics.model import Contact, RigidBodyState
 
 Array = NDArray[np.float64]
@@ -59,7 +59,11 @@ def quaternion_to_matrix(q: Array) -> Array:
 
 
 def odometry(
-    time_ns: int, frame: str, child: str, state: RigidBodyState, twist_in_world: bool = False,
+    time_ns: int,
+    frame: str,
+    child: str,
+    state: RigidBodyState,
+    twist_in_world: bool = False,
     message: Odometry | None = None,
 ) -> Odometry:
     """Pose in `frame`; twist in the child (body) frame, or in `frame` when twist_in_world. Fills
@@ -88,7 +92,9 @@ CONTACT_KINDS = {
 }
 
 
-def contact_array(time_ns: int, frame: str, contacts: list[Contact], message: ContactArray | None = None) -> ContactArray:
+def contact_array(
+    time_ns: int, frame: str, contacts: list[Contact], message: ContactArray | None = None
+) -> ContactArray:
     """Every active contact; fills `message` in place when given, reusing its Contact entries."""
     message = message or ContactArray()
     message.header.stamp = stamp(time_ns)

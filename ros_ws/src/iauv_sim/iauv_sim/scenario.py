@@ -106,5 +106,7 @@ def place_initial_state(model: IAUVModel, scenario: Scenario) -> None:
     vehicle = RigidBodyState(zero.copy(), np.array([0.0, 0.0, 0.0, 1.0]), zero.copy(), zero.copy())
     half_yaw = 0.5 * scenario.object_yaw
     settled = scenario.object_position - np.array([0.0, 0.0, 0.001])
-    obj = RigidBodyState(settled, np.array([0.0, 0.0, math.sin(half_yaw), math.cos(half_yaw)]), zero.copy(), zero.copy())
+    obj = RigidBodyState(
+        settled, np.array([0.0, 0.0, math.sin(half_yaw), math.cos(half_yaw)]), zero.copy(), zero.copy()
+    )
     model.set_state(vehicle, np.concatenate([scenario.arm_rest, scenario.fingers_rest]), np.zeros(13), obj)

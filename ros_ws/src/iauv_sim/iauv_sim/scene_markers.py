@@ -100,8 +100,14 @@ class SceneMarkers:
         radius, length = self.phalanx
         for f, finger in enumerate(FINGERS):
             for p in (1, 2):
-                self.moving.append((self._cylinder("fingers", 2 * f + p - 1, radius, length, dark), f"{finger}_link_{p}", 0,
-                                    0.5 * length))
+                self.moving.append(
+                    (
+                        self._cylinder("fingers", 2 * f + p - 1, radius, length, dark),
+                        f"{finger}_link_{p}",
+                        0,
+                        0.5 * length,
+                    )
+                )
             tip = self._marker("fingertips", f, Marker.SPHERE, dark)
             tip.scale.x = tip.scale.y = tip.scale.z = 2.0 * self.tip_radius
             self.moving.append((tip, f"{finger}_distal", 2, 0.0))

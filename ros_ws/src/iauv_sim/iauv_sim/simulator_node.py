@@ -6,6 +6,7 @@ iauv_sim.sensors, the protocol iauv_sim.lockstep and the command checks iauv_sim
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 from collections import Counter
@@ -14,6 +15,7 @@ import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
+from nav_msgs.msg import Odometry
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -25,7 +27,6 @@ from rclpy.qos import (
     qos_profile_sensor_data,
 )
 from rosgraph_msgs.msg import Clock
-from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix, NavSatStatus
 from std_msgs.msg import Float64MultiArray, String
 from visualization_msgs.msg import MarkerArray
@@ -43,7 +44,12 @@ from iauv_sim.scene_markers import SceneMarkers
 from iauv_sim.sensors.camera import CameraRenderer, MarkerLayout, Scene, parse_camera_config
 from iauv_sim.sensors.measurements import Imu as ImuModel
 from iauv_sim.sensors.measurements import (
-    ImuKinematics, absolute_pressure, dvl_velocity, gps_fix, parse_sensor_configs, strapdown_means,
+    ImuKinematics,
+    absolute_pressure,
+    dvl_velocity,
+    gps_fix,
+    parse_sensor_configs,
+    strapdown_means,
 )
 from iauv_sim.sensors.schedule import RateSchedule
 
@@ -88,8 +94,12 @@ class Simulator(Node):
         self.camera_config = parse_camera_config(sensors["camera"])
         self.renderer = CameraRenderer(
             self.camera_config,
-            MarkerLayout(self.object.marker_positions, self.object.marker_normals, self.object.marker_hues,
-                         self.object.marker_radius),
+            MarkerLayout(
+                self.object.marker_positions,
+                self.object.marker_normals,
+                self.object.marker_hues,
+                self.object.marker_radius,
+            ),
         )
         self.schedules = {
             name: RateSchedule(float(sensors[name]["rate"]), self.period)
@@ -124,7 +134,8 @@ class Simulator(Node):
         self.info_pub = self.create_publisher(CameraInfo, "camera/camera_info", qos_profile_sensor_data)
         self.joint_pub = self.create_publisher(JointState, "joint_states", RELIABLE)
         self.wrench_pubs = [
-            self.create_publisher(WrenchStamped, f"gripper/{finger}/wrench", qos_profile_sensor_data) for finger in FINGERS
+            self.create_publisher(WrenchStamped, f"gripper/{finger}/wrench", qos_profile_sensor_data)
+            for finger in FINGERS
         ]
         self.description_pub = self.create_publisher(String, "robot_description", LATCHED)
         self.gt_odom_pub = self.create_publisher(Odometry, "ground_truth/odom", RELIABLE)
@@ -149,7 +160,9 @@ class Simulator(Node):
     def reject(self, topic: str, fault: Fault, detail: str) -> None:
         key = (topic, fault)
         if self.rejected[key] == 0:
-            self.get_logger().error(f"rejected a command on {topic}: {fault.value} ({detail}); the last valid command holds")
+            self.get_logger().error(
+                f"rejected a command on {topic}: {fault.value} ({detail}); the last valid command holds"
+            )
         self.rejected[key] += 1
 
     def on_thrust(self, message: Float64MultiArray) -> None:
@@ -202,7 +215,10 @@ class Simulator(Node):
             kinematics = self.imu_kinematics()
             if self.imu_previous is None:  # the first sample: instantaneous values
                 acceleration, _ = model.vehicle_acceleration()
-                rate, specific_force = vehicle.angular_velocity, acceleration + rotation.T @ np.array([0.0, 0.0, self.gravity])
+                rate, specific_force = (
+                    vehicle.angular_velocity,
+                    acceleration + rotation.T @ np.array([0.0, 0.0, self.gravity]),
+                )
             else:
                 rate, specific_force = strapdown_means(self.imu_previous, kinematics, self.gravity)
             self.imu_previous = kinematics
@@ -212,9 +228,11 @@ class Simulator(Node):
             message.orientation = msgs.quaternion(sample.orientation)
             message.angular_velocity = msgs.vector(sample.angular_velocity)
             message.linear_acceleration = msgs.vector(sample.linear_acceleration)
-            message.orientation_covariance, message.angular_velocity_covariance, message.linear_acceleration_covariance = (
-                self.imu_covariances
-            )
+            (
+                message.orientation_covariance,
+                message.angular_velocity_covariance,
+                message.linear_acceleration_covariance,
+            ) = self.imu_covariances
             self.imu_pub.publish(message)
         if due["pressure"]:
             sensor_z = model.frame_placement("pressure_link")[2, 3]
@@ -302,8 +320,9 @@ class Simulator(Node):
     def publish_joint_states(self, now: int) -> None:
         model = self.model
         self.joint_pub.publish(
-            msgs.joint_state(now, model.joint_names, model.joint_positions(), model.joint_velocities(),
-                             model.applied_effort())
+            msgs.joint_state(
+                now, model.joint_names, model.joint_positions(), model.joint_velocities(), model.applied_effort()
+            )
         )
 
     # -- diagnostics -----------------------------------------------------------------------------
@@ -399,27 +418,27 @@ class Simulator(Node):
             self.publish_diagnostics()
 
 
-def spin_in_background(node: Node) -> SingleThreadedExecutor:
-    """Serve the node's subscriptions in a daemon thread while the stepping loop runs."""
+def spin_in_background(node: Node) -> tuple[SingleThreadedExecutor, threading.Thread]:
+    """Serve the node's subscriptions in a thread while the stepping loop runs."""
     executor = SingleThreadedExecutor()
     executor.add_node(node)
 
     def spin() -> None:
-        try:
+        with contextlib.suppress(ExternalShutdownException):
             executor.spin()
-        except ExternalShutdownException:
-            pass
 
-    threading.Thread(target=spin, daemon=True).start()
-    return executor
+    thread = threading.Thread(target=spin, daemon=True)
+    thread.start()
+    return executor, thread
 
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     node: Simulator | None = None
+    spinner: tuple[SingleThreadedExecutor, threading.Thread] | None = None
     try:
         node = Simulator()
-        spin_in_background(node)
+        spinner = spin_in_background(node)
         node.run()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -429,7 +448,10 @@ def main(args: list[str] | None = None) -> None:
             raise SystemExit(2) from error
         raise
     finally:
+        if spinner is not None:
+            # stop the executor thread before the node goes: a thread still inside rclpy at exit aborts
+            spinner[0].shutdown()
+            spinner[1].join(timeout=5.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
-

@@ -165,7 +165,11 @@ class UrdfWriter:
             ElementTree.SubElement(element, "axis", xyz="0 0 1")
             lower, upper, effort, velocity = limit or (-math.pi, math.pi, 0.0, 0.0)
             ElementTree.SubElement(
-                element, "limit", lower=f"{lower:.17g}", upper=f"{upper:.17g}", effort=f"{effort:.17g}",
+                element,
+                "limit",
+                lower=f"{lower:.17g}",
+                upper=f"{upper:.17g}",
+                effort=f"{effort:.17g}",
                 velocity=f"{velocity:.17g}",
             )
             ElementTree.SubElement(element, "dynamics", damping=f"{damping:.17g}", friction="0")
@@ -205,7 +209,9 @@ def build_robot_description(robot: dict[str, Any], manipulator: bool = True) -> 
     )
     vehicle_volume = float(vehicle["buoyancy_ratio"]) * float(vehicle["mass"]) / rho
     bodies.append(
-        HydroBody("vehicle", "base_link", "vehicle", homogeneous(np.eye(3), vehicle["centre_of_buoyancy"]), vehicle_volume)
+        HydroBody(
+            "vehicle", "base_link", "vehicle", homogeneous(np.eye(3), vehicle["centre_of_buoyancy"]), vehicle_volume
+        )
     )
     writer.fixed("base_link_frd", "base_link", homogeneous(rotation_x(math.pi), [0.0, 0.0, 0.0]))
     for sensor in ("imu", "dvl", "pressure", "gps"):
@@ -303,9 +309,7 @@ def build_robot_description(robot: dict[str, Any], manipulator: bool = True) -> 
     palm_rotation = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
     writer.fixed("palm", "hand", homogeneous(palm_rotation, [0.0, 0.0, hand_length]))
     camera_rotation = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
-    writer.fixed(
-        "camera_optical", "palm", homogeneous(camera_rotation, [float(gripper["camera_offset"]), 0.0, 0.0])
-    )
+    writer.fixed("camera_optical", "palm", homogeneous(camera_rotation, [float(gripper["camera_offset"]), 0.0, 0.0]))
 
     # Fingers: frame 7 of finger k on the palm's rim at angle phi_k, x along the hand's axis, z the
     # joint axis (tangential), so that a positive theta opens the finger (Table 5, Figure 7).

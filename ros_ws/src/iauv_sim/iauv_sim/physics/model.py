@@ -177,15 +177,25 @@ def check_hydrodynamic_coefficients(robot: dict[str, Any]) -> None:
     reference = float(hydro["reference_speed"])
     for kind, (radius, body_length) in cylinder_geometry(robot).items():
         block = hydro[kind]
-        _close(f"robot.hydrodynamics.{kind}.added_mass", block["added_mass"],
-               coefficients.cylinder_added_mass(radius, body_length, rho))
+        _close(
+            f"robot.hydrodynamics.{kind}.added_mass",
+            block["added_mass"],
+            coefficients.cylinder_added_mass(radius, body_length, rho),
+        )
         quadratic = coefficients.cylinder_quadratic_damping(
-            radius, body_length, rho, float(hydro["cross_flow_drag_coefficient"]), float(hydro["axial_drag_coefficient"])
+            radius,
+            body_length,
+            rho,
+            float(hydro["cross_flow_drag_coefficient"]),
+            float(hydro["axial_drag_coefficient"]),
         )
         _close(f"robot.hydrodynamics.{kind}.quadratic_damping", block["quadratic_damping"], quadratic)
         roll = coefficients.cylinder_roll_skin_friction(radius, body_length, rho, reference)
-        _close(f"robot.hydrodynamics.{kind}.linear_damping", block["linear_damping"],
-               coefficients.linearised_damping(quadratic, reference, roll))
+        _close(
+            f"robot.hydrodynamics.{kind}.linear_damping",
+            block["linear_damping"],
+            coefficients.linearised_damping(quadratic, reference, roll),
+        )
 
 
 def _coefficients_of(robot: dict[str, Any], kind: str) -> dict[str, Any]:
@@ -235,16 +245,22 @@ def build_core_parameters(
     arm, gripper = robot["arm"], robot["gripper"]
     n_fingers = len(FINGERTIP_FRAMES) * 2 if manipulator else 0
     n_arm = 7 if manipulator else 0
-    actuators.effort_limit = np.array([float(v) for v in arm["effort_limit"]][:n_arm] + [float(gripper["effort_limit"])] * n_fingers)
+    actuators.effort_limit = np.array(
+        [float(v) for v in arm["effort_limit"]][:n_arm] + [float(gripper["effort_limit"])] * n_fingers
+    )
     actuators.effort_rate_limit = np.array(
         [float(v) for v in arm["effort_rate_limit"]][:n_arm] + [float(gripper["effort_rate_limit"])] * n_fingers
     )
-    actuators.joint_damping = np.array([float(arm["joint_damping"])] * n_arm + [float(gripper["joint_damping"])] * n_fingers)
+    actuators.joint_damping = np.array(
+        [float(arm["joint_damping"])] * n_arm + [float(gripper["joint_damping"])] * n_fingers
+    )
     actuators.armature = np.array([float(arm["armature"])] * n_arm + [float(gripper["armature"])] * n_fingers)
     actuators.stop_stiffness = np.array(
         [float(arm["stop_stiffness"])] * n_arm + [float(gripper["stop_stiffness"])] * n_fingers
     )
-    actuators.stop_damping = np.array([float(arm["stop_damping"])] * n_arm + [float(gripper["stop_damping"])] * n_fingers)
+    actuators.stop_damping = np.array(
+        [float(arm["stop_damping"])] * n_arm + [float(gripper["stop_damping"])] * n_fingers
+    )
     parameters.actuators = actuators
 
     environment = _core.EnvironmentParameters()
@@ -331,13 +347,22 @@ class IAUVModel:
         obj: RigidBodyState | None = None,
     ) -> None:
         n = len(self.joint_names)
-        q = np.concatenate([vehicle.position, vehicle.orientation, np.zeros(n) if joint_positions is None else joint_positions])
+        q = np.concatenate(
+            [vehicle.position, vehicle.orientation, np.zeros(n) if joint_positions is None else joint_positions]
+        )
         v = np.concatenate(
-            [vehicle.linear_velocity, vehicle.angular_velocity, np.zeros(n) if joint_velocities is None else joint_velocities]
+            [
+                vehicle.linear_velocity,
+                vehicle.angular_velocity,
+                np.zeros(n) if joint_velocities is None else joint_velocities,
+            ]
         )
         obj = obj or self.object_state()
         self.core.set_state(
-            q, v, np.concatenate([obj.position, obj.orientation]), np.concatenate([obj.linear_velocity, obj.angular_velocity])
+            q,
+            v,
+            np.concatenate([obj.position, obj.orientation]),
+            np.concatenate([obj.linear_velocity, obj.angular_velocity]),
         )
 
     def vehicle_state(self) -> RigidBodyState:
@@ -368,8 +393,19 @@ class IAUVModel:
     # -- outputs ---------------------------------------------------------------------------------
     def contacts(self) -> list[Contact]:
         return [
-            Contact(c.kind, c.body_a, c.body_b, c.point_a, c.point_b, c.normal, c.penetration, c.normal_force,
-                    c.tangential_force, c.force, c.sliding_velocity)
+            Contact(
+                c.kind,
+                c.body_a,
+                c.body_b,
+                c.point_a,
+                c.point_b,
+                c.normal,
+                c.penetration,
+                c.normal_force,
+                c.tangential_force,
+                c.force,
+                c.sliding_velocity,
+            )
             for c in self.core.contacts()
         ]
 

@@ -68,8 +68,14 @@ def parse_camera_config(camera: dict[str, Any]) -> CameraConfig:
     if len(coefficients) != 3 or len(water) != 3 or min(coefficients) < 0.0:
         raise ValueError("sensors.camera attenuation_coefficients and water_colour need three values")
     return CameraConfig(
-        float(camera["rate"]), width, height, fov, float(camera["pixel_noise_sigma"]), bool(camera["attenuation"]),
-        coefficients, water,
+        float(camera["rate"]),
+        width,
+        height,
+        fov,
+        float(camera["pixel_noise_sigma"]),
+        bool(camera["attenuation"]),
+        coefficients,
+        water,
     )
 
 
@@ -137,7 +143,10 @@ class CameraRenderer:
         """Pixel coordinates (u, v) of points in the camera frame (z > 0)."""
         f = self.config.focal_length
         cx, cy = self.config.principal_point
-        return np.stack([f * camera_points[:, 0] / camera_points[:, 2] + cx, f * camera_points[:, 1] / camera_points[:, 2] + cy], axis=1)
+        return np.stack(
+            [f * camera_points[:, 0] / camera_points[:, 2] + cx, f * camera_points[:, 1] / camera_points[:, 2] + cy],
+            axis=1,
+        )
 
     def attenuate(self, colour: tuple[float, float, float], distance: float) -> tuple[int, int, int]:
         if not self.config.attenuation:
@@ -195,15 +204,21 @@ class CameraRenderer:
         side_normal = view - axis * float(view @ axis)
         side_normal /= max(float(np.linalg.norm(side_normal)), 1e-12)
         lateral = 60.0 + 120.0 * max(0.0, float(side_normal @ LIGHT))
-        cv2.fillConvexPoly(image, hull, self.attenuate((lateral, lateral, lateral * 1.05), distance), cv2.LINE_AA,
-                           SUBPIXEL_BITS)
+        cv2.fillConvexPoly(
+            image, hull, self.attenuate((lateral, lateral, lateral * 1.05), distance), cv2.LINE_AA, SUBPIXEL_BITS
+        )
         for side, camera_rim in zip((1.0, -1.0), camera_rims, strict=True):
             normal = side * axis
             if float(normal @ (camera_origin - (centre + side * h * axis))) <= 0.0:
                 continue
             face = 70.0 + 130.0 * max(0.0, float(normal @ LIGHT))
-            cv2.fillConvexPoly(image, self.fixed_point(self.project(camera_rim)), self.attenuate((face, face, face), distance),
-                               cv2.LINE_AA, SUBPIXEL_BITS)
+            cv2.fillConvexPoly(
+                image,
+                self.fixed_point(self.project(camera_rim)),
+                self.attenuate((face, face, face), distance),
+                cv2.LINE_AA,
+                SUBPIXEL_BITS,
+            )
         self.draw_markers(image, scene, distance)
 
     def draw_markers(self, image: NDArray[np.uint8], scene: Scene, distance: float) -> None:
@@ -219,12 +234,19 @@ class CameraRenderer:
             tangent = np.cross(world_normal, [0.0, 0.0, 1.0] if abs(world_normal[2]) < 0.9 else [1.0, 0.0, 0.0])
             tangent /= np.linalg.norm(tangent)
             bitangent = np.cross(world_normal, tangent)
-            circle = world + m.radius * (np.outer(self.marker_circle[:, 0], tangent) + np.outer(self.marker_circle[:, 1], bitangent))
+            circle = world + m.radius * (
+                np.outer(self.marker_circle[:, 0], tangent) + np.outer(self.marker_circle[:, 1], bitangent)
+            )
             camera_circle = self.to_camera(scene.camera_pose, circle)
             if float(camera_circle[:, 2].min()) < NEAR:
                 continue
-            cv2.fillPoly(image, [self.fixed_point(self.project(camera_circle))], self.attenuate(colour, distance), cv2.LINE_8,
-                         SUBPIXEL_BITS)
+            cv2.fillPoly(
+                image,
+                [self.fixed_point(self.project(camera_circle))],
+                self.attenuate(colour, distance),
+                cv2.LINE_8,
+                SUBPIXEL_BITS,
+            )
 
     def draw_finger(self, image: NDArray[np.uint8], scene: Scene, finger: tuple[Array, Array, Array]) -> None:
         points = self.to_camera(scene.camera_pose, np.vstack(finger))
@@ -236,11 +258,25 @@ class CameraRenderer:
         colour = self.attenuate((40.0, 40.0, 45.0), depth)
         thickness = max(1, int(round(2.0 * scene.phalanx_radius * f / depth)))
         for a, b in ((0, 1), (1, 2)):
-            cv2.line(image, tuple(self.fixed_point(pixels[a])[0, 0]), tuple(self.fixed_point(pixels[b])[0, 0]), colour,
-                     thickness, cv2.LINE_AA, SUBPIXEL_BITS)
+            cv2.line(
+                image,
+                tuple(self.fixed_point(pixels[a])[0, 0]),
+                tuple(self.fixed_point(pixels[b])[0, 0]),
+                colour,
+                thickness,
+                cv2.LINE_AA,
+                SUBPIXEL_BITS,
+            )
         radius = int(round(scene.fingertip_radius * f / float(points[2, 2]) * SUBPIXEL))
-        cv2.circle(image, tuple(self.fixed_point(pixels[2])[0, 0]), max(radius, 1), (60, 60, 65), -1, cv2.LINE_AA,
-                   SUBPIXEL_BITS)
+        cv2.circle(
+            image,
+            tuple(self.fixed_point(pixels[2])[0, 0]),
+            max(radius, 1),
+            (60, 60, 65),
+            -1,
+            cv2.LINE_AA,
+            SUBPIXEL_BITS,
+        )
 
     def render(self, scene: Scene, rng: np.random.Generator) -> NDArray[np.uint8]:
         """An rgb8 image (height x width x 3) of the scene."""

@@ -21,7 +21,9 @@ WGS84_A = 6378137.0
 WGS84_E2 = 6.69437999014e-3
 
 
-def local_to_geodetic(east: float, north: float, up: float, latitude0: float, longitude0: float) -> tuple[float, float, float]:
+def local_to_geodetic(
+    east: float, north: float, up: float, latitude0: float, longitude0: float
+) -> tuple[float, float, float]:
     """Latitude, longitude [deg] and altitude [m] of a point east/north/up [m] of a datum on the ellipsoid.
 
     Tangent-plane approximation with the meridian and prime-vertical radii of curvature at the datum
@@ -59,12 +61,17 @@ class GpsFix:
 def gps_fix(antenna: Array, surface_z: float, config: GpsConfig, rng: np.random.Generator) -> GpsFix:
     """A fix of the antenna at world position `antenna` [m]; the datum is the world origin's horizontal
     position on the sea surface (altitude 0)."""
-    noise = rng.normal(0.0, 1.0, 3) * np.array([config.horizontal_sigma, config.horizontal_sigma, config.vertical_sigma])
+    noise = rng.normal(0.0, 1.0, 3) * np.array(
+        [config.horizontal_sigma, config.horizontal_sigma, config.vertical_sigma]
+    )
     depth = surface_z - float(antenna[2])
     has_fix = not (config.lose_fix_underwater and depth > config.fix_depth)
     latitude, longitude, altitude = local_to_geodetic(
-        float(antenna[0] + noise[0]), float(antenna[1] + noise[1]), float(antenna[2] - surface_z + noise[2]),
-        config.datum_latitude, config.datum_longitude,
+        float(antenna[0] + noise[0]),
+        float(antenna[1] + noise[1]),
+        float(antenna[2] - surface_z + noise[2]),
+        config.datum_latitude,
+        config.datum_longitude,
     )
     covariance = np.diag([config.horizontal_sigma**2, config.horizontal_sigma**2, config.vertical_sigma**2])
     return GpsFix(latitude, longitude, altitude, has_fix, covariance)
@@ -77,7 +84,9 @@ class PressureConfig:
     atmospheric_pressure: float  # [Pa]
 
 
-def absolute_pressure(depth: float, rho: float, gravity: float, config: PressureConfig, rng: np.random.Generator) -> tuple[float, float]:
+def absolute_pressure(
+    depth: float, rho: float, gravity: float, config: PressureConfig, rng: np.random.Generator
+) -> tuple[float, float]:
     """Absolute pressure [Pa] at `depth` [m] with noise equivalent to depth_sigma, and its variance [Pa^2]."""
     sigma = rho * gravity * config.depth_sigma
     return config.atmospheric_pressure + rho * gravity * depth + float(rng.normal(0.0, sigma)), sigma * sigma
@@ -222,16 +231,29 @@ def parse_sensor_configs(sensors: dict[str, Any]) -> tuple[GpsConfig, PressureCo
         raise ValueError("sensors.gps datum out of range")
     return (
         GpsConfig(
-            float(gps["rate"]), float(gps["horizontal_sigma"]), float(gps["vertical_sigma"]),
-            float(gps["datum_latitude"]), float(gps["datum_longitude"]), bool(gps["lose_fix_underwater"]),
+            float(gps["rate"]),
+            float(gps["horizontal_sigma"]),
+            float(gps["vertical_sigma"]),
+            float(gps["datum_latitude"]),
+            float(gps["datum_longitude"]),
+            bool(gps["lose_fix_underwater"]),
             float(gps["fix_depth"]),
         ),
-        PressureConfig(float(pressure["rate"]), float(pressure["depth_sigma"]), float(pressure["atmospheric_pressure"])),
+        PressureConfig(
+            float(pressure["rate"]), float(pressure["depth_sigma"]), float(pressure["atmospheric_pressure"])
+        ),
         ImuConfig(
-            float(imu["rate"]), float(imu["orientation_sigma"]), float(imu["gyro_noise_density"]),
-            float(imu["accel_noise_density"]), tuple(float(v) for v in imu["gyro_bias"]),
+            float(imu["rate"]),
+            float(imu["orientation_sigma"]),
+            float(imu["gyro_noise_density"]),
+            float(imu["accel_noise_density"]),
+            tuple(float(v) for v in imu["gyro_bias"]),
             float(imu["gyro_bias_random_walk"]),
         ),
-        DvlConfig(float(dvl["rate"]), float(dvl["velocity_sigma"]), float(dvl["minimum_altitude"]),
-                  float(dvl["maximum_altitude"])),
+        DvlConfig(
+            float(dvl["rate"]),
+            float(dvl["velocity_sigma"]),
+            float(dvl["minimum_altitude"]),
+            float(dvl["maximum_altitude"]),
+        ),
     )
