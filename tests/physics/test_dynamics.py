@@ -99,6 +99,16 @@ def test_the_vehicle_alone_rises_at_the_terminal_speed_of_its_excess_buoyancy() 
     assert np.abs(state.angular_velocity).max() < 1e-9
 
 
+def without_end_stops(robot: dict) -> dict:
+    """The joints' end stops are non-smooth and dissipative by design (spring-damper beyond the limit),
+    and random states put finger joints past their limits: the tests of the smooth, conservative fluid
+    dynamics take them off."""
+    for block in (robot["arm"], robot["gripper"]):
+        block["stop_stiffness"] = 0.0
+        block["stop_damping"] = 0.0
+    return robot
+
+
 def free_motion_model(damping: bool):
     robot = robot_parameters()
     if not damping:
@@ -110,6 +120,7 @@ def free_motion_model(damping: bool):
             block["quadratic_damping"] = [0.0] * 6
         robot["arm"]["joint_damping"] = 0.0
         robot["gripper"]["joint_damping"] = 0.0
+        without_end_stops(robot)
     model = make_model(
         robot, check_coefficients=damping, gravity=False, buoyancy=False, contacts=False, object_enabled=False
     )
@@ -138,7 +149,14 @@ def test_without_damping_the_energy_including_added_mass_is_conserved() -> None:
 
 
 def test_momentum_is_conserved_without_fluid_and_gravity() -> None:
-    model = make_model(hydrodynamics=False, gravity=False, buoyancy=False, contacts=False, object_enabled=False)
+    model = make_model(
+        without_end_stops(robot_parameters()),
+        hydrodynamics=False,
+        gravity=False,
+        buoyancy=False,
+        contacts=False,
+        object_enabled=False,
+    )
     reference, data = python_model(model)
     rng = np.random.default_rng(4)
     random_state(model, rng)
@@ -201,7 +219,7 @@ def test_integrator_order_of_convergence_on_a_smooth_problem(
     scheme: str, order: int, speed: float, duration: float, steps: tuple[float, float]
 ) -> None:
     """Smooth problem: the whole robot in water with linear damping, gravity and buoyancy, no contact."""
-    robot = robot_parameters()
+    robot = without_end_stops(robot_parameters())
     for block in [
         robot["vehicle"],
         *(robot["hydrodynamics"][k] for k in ("arm_link", "housing", "tube", "hand", "phalanx")),

@@ -133,9 +133,18 @@ class GraspScenario:
             self.model.advance(tick)
 
 
+def grasp_robot() -> dict[str, Any]:
+    """The robot with its hand coaxial with link 7 (gripper.mount_angle 0), so that with the arm at q = 0
+    the hand points straight down over the upright object, as GraspScenario assumes."""
+    robot = robot_parameters()
+    robot["gripper"]["mount_angle"] = 0.0
+    return robot
+
+
 def grasp_model(**options: Any) -> tuple[IAUVModel, GraspScenario]:
     """A model and its closed-grasp scenario, with the floor under the object."""
-    probe = make_model(**options)
+    robot = grasp_robot()
+    probe = make_model(robot, **options)
     floor = GraspScenario(probe).floor_z()
-    model = make_model(**{**options, "floor_z": floor})
+    model = make_model(robot, **{**options, "floor_z": floor})
     return model, GraspScenario(model)

@@ -63,14 +63,20 @@ def start_stack(
     ideal: bool = True,
     vehicle: dict[str, Any] | None = None,
     arm: dict[str, Any] | None = None,
+    navigation_remaps: dict[str, str] | None = None,
 ) -> dict[str, Node]:
     """Simulator (lockstep), navigation, pose estimation, grasp planner, the three controllers and a phase
-    publisher."""
+    publisher. `navigation_remaps` renames the navigation node's topics (FROM: TO)."""
     nodes: dict[str, Node] = {}
     nodes["simulator"] = h.simulator(**({**IDEAL_SIMULATOR} if ideal else {}), **(simulator or {}))
     context = h.context
+    remaps = [item for source, target in (navigation_remaps or {}).items() for item in ("-r", f"{source}:={target}")]
     nodes["navigation"] = h.add(
-        Navigation(context=context, parameter_overrides=overrides(IDEAL_NAVIGATION if ideal else {}))
+        Navigation(
+            context=context,
+            parameter_overrides=overrides(IDEAL_NAVIGATION if ideal else {}),
+            cli_args=["--ros-args", *remaps] if remaps else None,
+        )
     )
     nodes["grasp_planner"] = h.add(GraspPlanner(context=context))
     nodes["pose_estimation"] = h.add(PoseEstimation(context=context))

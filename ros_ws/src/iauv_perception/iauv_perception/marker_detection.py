@@ -3,6 +3,11 @@
 Each marker is a disk of its own hue (the layout of config/object.yaml). A pixel belongs to a marker
 when its hue is within `hue_tolerance` of the marker's and it is saturated and bright; the marker's
 image point is the centroid of its largest connected blob (sub-pixel, from the image moments).
+
+One pass over the image: a lookup table turns each pixel's hue into the index of the marker whose hue
+window holds it (the nearest, should two windows overlap), one connected-components labelling finds
+every blob, and each blob takes the marker index of its pixels (disks of different markers do not
+touch on the object).
 """
 
 from __future__ import annotations
@@ -30,33 +35,58 @@ class DetectorConfig:
     minimum_area: float = 4.0  # [px^2]
 
 
+DEFAULT_CONFIG = DetectorConfig()  # frozen: safe as a shared default
+
+
+def hue_lookup(hues: list[int], tolerance: int) -> NDArray[np.uint8]:
+    """256-entry table: OpenCV hue (0-179) -> 1 + index of the marker whose window holds it, else 0."""
+    table = np.zeros(256, dtype=np.uint8)
+    if len(hues) > 254:
+        raise ValueError("at most 254 marker hues")
+    hue = np.arange(180)
+    best = np.full(180, tolerance + 1)
+    for index, target in enumerate(hues):
+        distance = np.abs(hue - int(target))
+        distance = np.minimum(distance, 180 - distance)  # hue is circular
+        closer = distance < best
+        table[:180][closer & (distance <= tolerance)] = index + 1
+        best = np.where(closer, distance, best)
+    return table
+
+
 def detect_markers(
-    rgb: NDArray[np.uint8], names: list[str], hues: list[int], config: DetectorConfig = DetectorConfig()
+    rgb: NDArray[np.uint8], names: list[str], hues: list[int], config: DetectorConfig = DEFAULT_CONFIG
 ) -> list[DetectedMarker]:
     """Markers found in an rgb8 image, in the order of `names` (those not found are left out)."""
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
         raise ValueError("detect_markers needs an rgb8 image (height x width x 3, uint8)")
+    if len(names) != len(hues):
+        raise ValueError("detect_markers needs one hue per marker name")
     hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
-    hue = hsv[:, :, 0].astype(np.int16)
-    vivid = (hsv[:, :, 1] >= config.minimum_saturation) & (hsv[:, :, 2] >= config.minimum_value)
+    hue, saturation, value = cv2.split(hsv)
+    identity = cv2.LUT(hue, hue_lookup(hues, config.hue_tolerance))
+    vivid = cv2.bitwise_and(
+        cv2.threshold(saturation, config.minimum_saturation - 1, 255, cv2.THRESH_BINARY)[1],
+        cv2.threshold(value, config.minimum_value - 1, 255, cv2.THRESH_BINARY)[1],
+    )
+    identity = cv2.bitwise_and(identity, identity, mask=vivid)
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(
+        (identity > 0).view(np.uint8), connectivity=8, ltype=cv2.CV_32S
+    )
+    if count <= 1:
+        return []
+    members = labels > 0
+    marker_of_blob = np.zeros(count, dtype=np.int64)
+    np.maximum.at(marker_of_blob, labels[members], identity[members].astype(np.int64))
+    areas = stats[:, cv2.CC_STAT_AREA]
     found = []
-    for name, target in zip(names, hues, strict=True):
-        distance = np.abs(hue - int(target))
-        distance = np.minimum(distance, 180 - distance)  # hue is circular
-        mask = ((distance <= config.hue_tolerance) & vivid).astype(np.uint8)
-        count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-        if count <= 1:
+    for index, name in enumerate(names):
+        blobs = np.flatnonzero(marker_of_blob == index + 1)
+        if blobs.size == 0:
             continue
-        largest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-        area = float(stats[largest, cv2.CC_STAT_AREA])
+        largest = int(blobs[np.argmax(areas[blobs])])
+        area = float(areas[largest])
         if area < config.minimum_area:
             continue
-        x, y, w, h = (
-            int(stats[largest, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP, cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT)
-        )
-        blob = (labels[y : y + h, x : x + w] == largest).astype(np.float64)
-        moments = cv2.moments(blob, binaryImage=True)
-        found.append(
-            DetectedMarker(name, x + moments["m10"] / moments["m00"], y + moments["m01"] / moments["m00"], area)
-        )
+        found.append(DetectedMarker(name, float(centroids[largest, 0]), float(centroids[largest, 1]), area))
     return found

@@ -1,0 +1,115 @@
+"""The mission's life cycle with real processes: Ctrl-C, a node that dies, an external simulator, and
+`scripts/iauv report` redrawing a mission from its bag."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+from tests.support.missions import IAUV, MissionRunner
+
+
+def processes_naming(text: str) -> list[int]:
+    """PIDs of live processes whose command line contains `text`."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+            state = next(line for line in (entry / "status").read_text().splitlines() if line.startswith("State:"))
+        except (OSError, StopIteration):
+            continue
+        if text in cmdline and "zombie" not in state:
+            found.append(int(entry.name))
+    return found
+
+
+def wait_for(condition: object, timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.2)
+    return False
+
+
+def start_mission(out: Path, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [IAUV, "mission", "--out", str(out), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    mission = start_mission(out)
+    assert wait_for(lambda: len(processes_naming(str(out))) >= 7, 120), "the stack did not start"
+    time.sleep(8.0)
+    mission.send_signal(signal.SIGINT)
+    _, errors = mission.communicate(timeout=120)
+    assert "interrupted: shutting down" in errors
+    assert mission.returncode != 0
+    assert wait_for(lambda: not processes_naming(str(out)), 30), f"left behind: {processes_naming(str(out))}"
+    info = subprocess.run([IAUV, "bag", "info", str(out / "bag")], capture_output=True, text=True, timeout=60)
+    assert info.returncode == 0 and "from the file footer" in info.stdout, info.stdout + info.stderr
+
+
+def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    mission = start_mission(out, "--quiet")
+    navigation = str(out / "params" / "navigation.yaml")
+    assert wait_for(lambda: processes_naming(navigation) and (out / "logs" / "simulator.log").exists(), 120)
+    time.sleep(8.0)
+    for pid in processes_naming(navigation):
+        os.kill(pid, signal.SIGKILL)
+    _, errors = mission.communicate(timeout=300)
+    assert mission.returncode == 1, errors[-2000:]
+    outcome = json.loads((out / "mission.json").read_text())
+    assert outcome["phase"] == "ABORTED" and "navigation exited" in outcome["reason"], outcome
+    assert wait_for(lambda: not processes_naming(str(out)), 30)
+
+
+def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    simulator = subprocess.Popen(
+        [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        result = subprocess.run(
+            [IAUV, "mission", "--external-sim", "--sensors", "noisy", "--out", str(out), "--quiet"],
+            capture_output=True,
+            text=True,
+            timeout=900,
+        )
+    finally:
+        simulator.send_signal(signal.SIGINT)
+        simulator.wait(60)
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]
+    assert not (out / "params" / "simulator.yaml").exists(), "our simulator was configured, not the external one"
+
+
+def test_report_redraws_the_metrics_and_figures_from_the_bag(missions: MissionRunner, tmp_path: Path) -> None:
+    run = missions("ideal", 0.25)
+    copy = tmp_path / "again"
+    copy.mkdir()
+    (copy / "bag").symlink_to(run["out"] / "bag")
+    (copy / "mission.json").write_text((run["out"] / "mission.json").read_text())  # the cruise speed
+    result = subprocess.run([IAUV, "report", str(copy)], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    redrawn = json.loads((copy / "metrics.json").read_text())
+    original = run["metrics"]
+    for key in ("final_phase", "grasp", "vehicle", "arm", "perception", "phases"):
+        assert redrawn[key] == original[key], key
+    for figure in redrawn["figures"]:
+        assert (copy / figure).stat().st_size > 10_000
