@@ -4,10 +4,10 @@ Each marker is a disk of its own hue (the layout of config/object.yaml). A pixel
 when its hue is within `hue_tolerance` of the marker's and it is saturated and bright; the marker's
 image point is the centroid of its largest connected blob (sub-pixel, from the image moments).
 
-One pass over the image: a lookup table turns each pixel's hue into the index of the marker whose hue
-window holds it (the nearest, should two windows overlap), one connected-components labelling finds
-every blob, and each blob takes the marker index of its pixels (disks of different markers do not
-touch on the object).
+A lookup table turns each pixel's hue into the index of the marker whose hue window holds it (the
+nearest, should two windows overlap); each marker's pixels are then labelled on their bounding box
+only. Each marker is labelled on its own: the anti-aliased rim of one disk can take the hue of
+another marker, and one labelling of all markers together would merge the two.
 """
 
 from __future__ import annotations
@@ -70,23 +70,17 @@ def detect_markers(
         cv2.threshold(value, config.minimum_value - 1, 255, cv2.THRESH_BINARY)[1],
     )
     identity = cv2.bitwise_and(identity, identity, mask=vivid)
-    count, labels, stats, centroids = cv2.connectedComponentsWithStats(
-        (identity > 0).view(np.uint8), connectivity=8, ltype=cv2.CV_32S
-    )
-    if count <= 1:
-        return []
-    members = labels > 0
-    marker_of_blob = np.zeros(count, dtype=np.int64)
-    np.maximum.at(marker_of_blob, labels[members], identity[members].astype(np.int64))
-    areas = stats[:, cv2.CC_STAT_AREA]
     found = []
     for index, name in enumerate(names):
-        blobs = np.flatnonzero(marker_of_blob == index + 1)
-        if blobs.size == 0:
+        mask = cv2.compare(identity, index + 1, cv2.CMP_EQ)
+        points = cv2.findNonZero(mask)
+        if points is None:
             continue
-        largest = int(blobs[np.argmax(areas[blobs])])
-        area = float(areas[largest])
+        x, y, w, h = cv2.boundingRect(points)
+        count, _, stats, centroids = cv2.connectedComponentsWithStats(mask[y : y + h, x : x + w], connectivity=8)
+        largest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+        area = float(stats[largest, cv2.CC_STAT_AREA])
         if area < config.minimum_area:
             continue
-        found.append(DetectedMarker(name, float(centroids[largest, 0]), float(centroids[largest, 1]), area))
+        found.append(DetectedMarker(name, x + float(centroids[largest, 0]), y + float(centroids[largest, 1]), area))
     return found
