@@ -3,6 +3,8 @@
 mission:
   post_completion_time: 5.0     # [s of sim time] keep carrying after COMPLETED (or holding after ABORTED)
   wall_timeout: 3600.0          # [s] the whole mission, however slow the machine
+  failure_grace: 10.0           # [s, wall] after a process died, for the others to carry out the safe abort
+                                # (a dead node stalls lockstep: each tick then waits the simulator's timeout)
   startup_timeout: 120.0        # [s] for every node to appear
   progress_period: 2.0          # [s, wall] of the progress line
   phases:

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -38,6 +39,13 @@ def wait_for(condition: object, timeout: float) -> bool:
     return False
 
 
+def kill_leftovers(out: Path) -> None:
+    """After a failed test, nothing of its mission may live on into the next test."""
+    for pid in processes_naming(str(out)):
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signal.SIGKILL)
+
+
 def start_mission(out: Path, *extra: str) -> subprocess.Popen:
     return subprocess.Popen(
         [IAUV, "mission", "--out", str(out), *extra],
@@ -50,13 +58,17 @@ def start_mission(out: Path, *extra: str) -> subprocess.Popen:
 def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) -> None:
     out = tmp_path / "out"
     mission = start_mission(out)
-    assert wait_for(lambda: len(processes_naming(str(out))) >= 7, 120), "the stack did not start"
-    time.sleep(8.0)
-    mission.send_signal(signal.SIGINT)
-    _, errors = mission.communicate(timeout=120)
+    try:
+        assert wait_for(lambda: (out / "logs" / "simulator.log").exists(), 120), "the stack did not start"
+        time.sleep(8.0)
+        mission.send_signal(signal.SIGINT)
+        _, errors = mission.communicate(timeout=120)
+        left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
+    finally:
+        kill_leftovers(out)
     assert "interrupted: shutting down" in errors
     assert mission.returncode != 0
-    assert wait_for(lambda: not processes_naming(str(out)), 30), f"left behind: {processes_naming(str(out))}"
+    assert not left, f"left behind: {left}"
     info = subprocess.run([IAUV, "bag", "info", str(out / "bag")], capture_output=True, text=True, timeout=60)
     assert info.returncode == 0 and "from the file footer" in info.stdout, info.stdout + info.stderr
 
@@ -65,15 +77,19 @@ def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_p
     out = tmp_path / "out"
     mission = start_mission(out, "--quiet")
     navigation = str(out / "params" / "navigation.yaml")
-    assert wait_for(lambda: processes_naming(navigation) and (out / "logs" / "simulator.log").exists(), 120)
-    time.sleep(8.0)
-    for pid in processes_naming(navigation):
-        os.kill(pid, signal.SIGKILL)
-    _, errors = mission.communicate(timeout=300)
+    try:
+        assert wait_for(lambda: processes_naming(navigation) and (out / "logs" / "simulator.log").exists(), 120)
+        time.sleep(8.0)
+        for pid in processes_naming(navigation):
+            os.kill(pid, signal.SIGKILL)
+        _, errors = mission.communicate(timeout=120)
+        left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
+    finally:
+        kill_leftovers(out)
     assert mission.returncode == 1, errors[-2000:]
     outcome = json.loads((out / "mission.json").read_text())
     assert outcome["phase"] == "ABORTED" and "navigation exited" in outcome["reason"], outcome
-    assert wait_for(lambda: not processes_naming(str(out)), 30)
+    assert not left, f"left behind: {left}"
 
 
 def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
@@ -93,6 +109,7 @@ def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
     finally:
         simulator.send_signal(signal.SIGINT)
         simulator.wait(60)
+        kill_leftovers(out)
     metrics = json.loads((out / "metrics.json").read_text())
     assert result.returncode == 0, result.stderr[-3000:]
     assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]

@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from iauv_control.arm_controller_node import arm_motion
+from iauv_control.arm_controller_node import arm_motion, clik_gains
 from iauv_control.arm_reference import ArmReference
-from iauv_control.clik import Clik, ClikGains
+from iauv_control.clik import Clik
 from iauv_control.grasp_targets import grasp_geometry
 from iauv_control.robot_model import RobotModel
 from iauv_control.ros_support import load_defaults
@@ -74,14 +74,7 @@ def rehearse(
         grip_delay = float(g["close_delay"]) + float(g["close_time"]) + float(g["squeeze_time"])
     a = {**control["arm"], **(arm_overrides or {})}
     robot = RobotModel(make_model().description.urdf)
-    gains = ClikGains(
-        float(a["clik_position_gain"]),
-        float(a["clik_orientation_gain"]),
-        float(a["clik_damping"]),
-        float(a["null_space_gain"]),
-        float(a["max_joint_speed"]),
-        float(a["joint_limit_gain"]),
-    )
+    gains = clik_gains(a)
     motion = arm_motion(a)
     reference = ArmReference(robot, Clik(robot, gains, "palm"), motion, period)
     obj = load_defaults("iauv_sim", "object")["object"]

@@ -242,18 +242,24 @@ def follow(
     progress_period = float(mission["progress_period"])
     hold = float(mission["post_completion_time"])
     wall_timeout = float(mission["wall_timeout"])
+    grace = float(mission["failure_grace"])
     last_print, last_sim = time.monotonic(), sequencer.sim_time
+    failed_at = None
     while True:
         time.sleep(0.05)
         failure = first_unexpected_exit(processes)
         if failure and not sequencer.failure:
             sequencer.failure = failure
             say(failure)
+        if failure:
+            failed_at = failed_at or time.monotonic()
+            if time.monotonic() - failed_at > grace:
+                if sequencer.machine.phase not in (COMPLETED, ABORTED):
+                    sequencer.machine.abort(sequencer.sim_time, failure)
+                return
         machine = sequencer.machine
         if machine.phase in (COMPLETED, ABORTED) and sequencer.sim_time >= machine.phase_start + hold:
             return
-        if failure and sequencer.sim_time == last_sim and time.monotonic() - last_print > 5.0:
-            return  # nothing steps any more
         now = time.monotonic()
         if now - started > wall_timeout:
             sequencer.failure = f"the mission took longer than {wall_timeout:.0f} s of wall time"

@@ -48,6 +48,18 @@ def pose_into(target: object, placement: pin.SE3) -> None:
     o.x, o.y, o.z, o.w = (float(v) for v in pin.Quaternion(placement.rotation).coeffs())
 
 
+def clik_gains(a: dict) -> ClikGains:
+    """ClikGains (eqs 30-31) from the arm parameters."""
+    return ClikGains(
+        float(a["clik_position_gain"]),
+        float(a["clik_orientation_gain"]),
+        float(a["clik_damping"]),
+        float(a["null_space_gain"]),
+        float(a["max_joint_speed"]),
+        float(a["joint_limit_gain"]),
+    )
+
+
 def arm_motion(a: dict) -> ArmMotion:
     """ArmMotion from the arm parameters, validated."""
     rest = np.asarray(a["rest"], dtype=float)
@@ -84,14 +96,7 @@ class ArmControllerNode(Node):
         self.period = float(p["control_period"])
         self.fingertip_radius = float(p["gripper"]["fingertip_radius"])
         self.motion = arm_motion(a)
-        self.clik_gains = ClikGains(
-            float(a["clik_position_gain"]),
-            float(a["clik_orientation_gain"]),
-            float(a["clik_damping"]),
-            float(a["null_space_gain"]),
-            float(a["max_joint_speed"]),
-            float(a["joint_limit_gain"]),
-        )
+        self.clik_gains = clik_gains(a)
         self.pid = JointPid(
             JointPidGains(
                 float(a["joint_bandwidth"]),
