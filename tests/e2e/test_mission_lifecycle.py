@@ -11,6 +11,9 @@ import subprocess
 import time
 from pathlib import Path
 
+import yaml
+
+from iauv_tools.environment import REPO
 from tests.support.missions import IAUV, MissionRunner
 
 
@@ -93,15 +96,20 @@ def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_p
 
 
 def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
+    """Our simulator started by hand with the mission's ideal-sensor settings (config/mission.yaml), and
+    the mission told it is external."""
     out = tmp_path / "out"
+    ideal = yaml.safe_load((REPO / "config" / "mission.yaml").read_text())["ideal_sensors"]["simulator"]
+    parameters = tmp_path / "simulator.yaml"
+    parameters.write_text(yaml.safe_dump({"/iauv/simulator": {"ros__parameters": ideal}}))
     simulator = subprocess.Popen(
-        [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv"],
+        [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
     try:
         result = subprocess.run(
-            [IAUV, "mission", "--external-sim", "--sensors", "noisy", "--out", str(out), "--quiet"],
+            [IAUV, "mission", "--external-sim", "--sensors", "ideal", "--out", str(out), "--quiet"],
             capture_output=True,
             text=True,
             timeout=900,

@@ -277,7 +277,10 @@ def interrupt(*_: object) -> None:
 
 def main(argv: list[str]) -> int:
     arguments = build_parser().parse_args(["mission", *argv])
-    signal.signal(signal.SIGTERM, interrupt)  # a terminated mission still stops its processes
+    # A terminated mission still stops its processes; and Ctrl-C works even when the mission was started
+    # with SIGINT ignored (as a background job of a non-interactive shell is), which Python would keep.
+    signal.signal(signal.SIGTERM, interrupt)
+    signal.signal(signal.SIGINT, interrupt)
     try:
         return run(arguments)
     except MissionError as error:
