@@ -96,12 +96,13 @@ def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_p
 
 
 def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
-    """Our simulator started by hand with the mission's ideal-sensor settings (config/mission.yaml), and
-    the mission told it is external."""
+    """Our simulator started by hand with the settings a mission gives it (config/mission.yaml: the start-up
+    settle that lets every node match, the ideal sensors), and the mission told it is external."""
     out = tmp_path / "out"
-    ideal = yaml.safe_load((REPO / "config" / "mission.yaml").read_text())["ideal_sensors"]["simulator"]
+    config = yaml.safe_load((REPO / "config" / "mission.yaml").read_text())
+    settings = {**config["nodes"]["simulator"], **config["ideal_sensors"]["simulator"]}
     parameters = tmp_path / "simulator.yaml"
-    parameters.write_text(yaml.safe_dump({"/iauv/simulator": {"ros__parameters": ideal}}))
+    parameters.write_text(yaml.safe_dump({"/iauv/simulator": {"ros__parameters": settings}}))
     simulator = subprocess.Popen(
         [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
         stdout=subprocess.DEVNULL,
