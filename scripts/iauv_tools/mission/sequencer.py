@@ -11,7 +11,6 @@ It never reads ground truth.
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 from geometry_msgs.msg import PoseWithCovarianceStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
@@ -21,7 +20,16 @@ from std_msgs.msg import String
 from iauv_control.grasp_targets import GraspGeometry, grasp_geometry
 from iauv_control.object_track import ObjectTrack
 from iauv_control.robot_model import FINGERS, RobotModel
-from iauv_control.ros_support import LATCHED, RELIABLE, SENSOR, quaternion_of, stamp_ns, to_stamp, vector_of
+from iauv_control.ros_support import (
+    LATCHED,
+    RELIABLE,
+    SENSOR,
+    plan_contacts,
+    se3_of,
+    stamp_ns,
+    to_stamp,
+    vector_of,
+)
 from iauv_control.tick_sync import TickSynchronizer
 from iauv_msgs.msg import GraspPlan, MissionPhase, PoseEstimateStatus
 from iauv_tools.mission.phases import (
@@ -33,11 +41,6 @@ from iauv_tools.mission.phases import (
     PhaseSettings,
     hand_measures,
 )
-
-
-def se3_of(position: object, orientation: object) -> pin.SE3:
-    q = quaternion_of(orientation)
-    return pin.SE3(pin.Quaternion(q[3], q[0], q[1], q[2]).toRotationMatrix(), vector_of(position))
 
 
 class Sequencer(Node):
@@ -93,10 +96,7 @@ class Sequencer(Node):
         self.robot = RobotModel(message.data)
 
     def on_plan(self, message: GraspPlan) -> None:
-        self.plan = (
-            np.array([vector_of(c.position) for c in message.contacts]),
-            np.array([vector_of(c.normal) for c in message.contacts]),
-        )
+        self.plan = plan_contacts(message)
 
     def on_odometry(self, message: Odometry) -> None:
         stamp = stamp_ns(message.header.stamp)

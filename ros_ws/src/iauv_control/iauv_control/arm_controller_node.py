@@ -27,19 +27,15 @@ from iauv_control.ros_support import (
     SENSOR,
     declare_defaults,
     load_defaults,
-    quaternion_of,
+    plan_contacts,
     run_node,
+    se3_of,
     stamp_ns,
     to_stamp,
     vector_of,
 )
 from iauv_control.tick_sync import TickSynchronizer
 from iauv_msgs.msg import ArmState, GraspPlan, MissionPhase, PoseEstimateStatus
-
-
-def se3_of(position: object, orientation: object) -> pin.SE3:
-    q = quaternion_of(orientation)
-    return pin.SE3(pin.Quaternion(q[3], q[0], q[1], q[2]).toRotationMatrix(), vector_of(position))
 
 
 def pose_into(target: object, placement: pin.SE3) -> None:
@@ -140,10 +136,7 @@ class ArmControllerNode(Node):
         self.answer()
 
     def on_plan(self, message: GraspPlan) -> None:
-        self.plan = (
-            np.array([vector_of(c.position) for c in message.contacts]),
-            np.array([vector_of(c.normal) for c in message.contacts]),
-        )
+        self.plan = plan_contacts(message)
         self.grasp = None
         self.answer()
 

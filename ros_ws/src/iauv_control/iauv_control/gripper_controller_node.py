@@ -29,6 +29,7 @@ from iauv_control.ros_support import (
     SENSOR,
     declare_defaults,
     load_defaults,
+    plan_contacts,
     run_node,
     stamp_ns,
     to_stamp,
@@ -96,10 +97,7 @@ class GripperControllerNode(Node):
         self.answer()
 
     def on_plan(self, message: GraspPlan) -> None:
-        self.plan = (
-            np.array([vector_of(c.position) for c in message.contacts]),
-            np.array([vector_of(c.normal) for c in message.contacts]),
-        )
+        self.plan = plan_contacts(message)
         self.contact_targets = None
         self.answer()
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 import rclpy
 import yaml
 from ament_index_python.packages import get_package_share_directory
@@ -17,6 +18,8 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from iauv_msgs.msg import GraspPlan
 
 # Sensors (and joint_states) are read best-effort, which matches both best-effort and reliable publishers
 # of any simulator; the stack's own topics and the commands are reliable; latched data transient local.
@@ -78,6 +81,20 @@ def vector_of(message: Point | Vector3) -> np.ndarray:
 
 def quaternion_of(message: Quaternion) -> np.ndarray:
     return np.array([message.x, message.y, message.z, message.w])
+
+
+def se3_of(position: Point, orientation: Quaternion) -> pin.SE3:
+    """A geometry_msgs position and orientation as a Pinocchio placement."""
+    q = quaternion_of(orientation)
+    return pin.SE3(pin.Quaternion(q[3], q[0], q[1], q[2]).toRotationMatrix(), vector_of(position))
+
+
+def plan_contacts(message: GraspPlan) -> tuple[np.ndarray, np.ndarray]:
+    """The contact points and normals of a grasp plan, (3, 3) each, in its header's frame."""
+    return (
+        np.array([vector_of(c.position) for c in message.contacts]),
+        np.array([vector_of(c.normal) for c in message.contacts]),
+    )
 
 
 def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> None:
