@@ -70,6 +70,7 @@ class Sequencer(Node):
         self.odometry: dict[int, Odometry] = {}
         self.status: dict[int, bool] = {}
         self.precise: dict[int, bool] = {}
+        self.posed: set[int] = set()  # stamps whose pose came before its status
         self.forces = {finger: 0.0 for finger in FINGERS}
         self.started = False
         self.start_requested = False
@@ -110,13 +111,27 @@ class Sequencer(Node):
     def on_status(self, message: PoseEstimateStatus) -> None:
         stamp = stamp_ns(message.header.stamp)
         self.status[stamp] = bool(message.valid)
+        if not message.valid or stamp in self.posed:
+            self.perception_in(stamp)
+
+    def perception_in(self, stamp: int) -> None:
+        """A valid status comes with a pose, published first but not always handled first: the tick's
+        perception is complete once both are in."""
+        self.posed.discard(stamp)
         self.sync.note("perception", stamp)
         self.answer()
 
     def on_pose(self, message: PoseWithCovarianceStamped) -> None:
+        stamp = stamp_ns(message.header.stamp)
+        self.take_pose(stamp, message)
+        if self.status.get(stamp):
+            self.perception_in(stamp)
+        else:
+            self.posed.add(stamp)
+
+    def take_pose(self, stamp: int, message: PoseWithCovarianceStamped) -> None:
         if self.robot is None or self.machine.phase in (GRASPING, LIFTING):
             return
-        stamp = stamp_ns(message.header.stamp)
         joints, odometry = self.joints.get(stamp), self.odometry.get(stamp)
         if joints is None or odometry is None:
             return

@@ -108,6 +108,8 @@ class ArmControllerNode(Node):
         self.inertia_feedforward = bool(a["inertia_feedforward"])
         self.last_qdot_ref: np.ndarray | None = None
         self.sync = TickSynchronizer(["navigation"] + (["phase"] if bool(p["wait_for_phase"]) else []))
+        self.posed: set[int] = set()  # stamps whose pose came before its status
+        self.valid_status: set[int] = set()  # stamps whose valid status came before its pose
         self.robot: RobotModel | None = None
         self.reference: ArmReference | None = None
         self.joints: dict[int, JointState] = {}
@@ -158,13 +160,31 @@ class ArmControllerNode(Node):
         self.sync.require("perception", stamp_ns(message.header.stamp))
 
     def on_status(self, message: PoseEstimateStatus) -> None:
-        self.sync.note("perception", stamp_ns(message.header.stamp))
+        stamp = stamp_ns(message.header.stamp)
+        if not message.valid or stamp in self.posed:
+            self.perception_in(stamp)
+        else:
+            self.valid_status.add(stamp)
+
+    def perception_in(self, stamp: int) -> None:
+        """A valid status comes with a pose, published first but not always handled first: the tick's
+        perception is complete once both are in."""
+        self.posed.discard(stamp)
+        self.valid_status.discard(stamp)
+        self.sync.note("perception", stamp)
         self.answer()
 
     def on_pose(self, message: PoseWithCovarianceStamped) -> None:
+        stamp = stamp_ns(message.header.stamp)
+        self.take_pose(stamp, message)
+        if stamp in self.valid_status:
+            self.perception_in(stamp)
+        else:
+            self.posed.add(stamp)
+
+    def take_pose(self, stamp: int, message: PoseWithCovarianceStamped) -> None:
         if self.robot is None or self.phase in (MissionPhase.GRASPING, MissionPhase.LIFTING, MissionPhase.COMPLETED):
             return
-        stamp = stamp_ns(message.header.stamp)
         joints, odometry = self.joints.get(stamp), self.odometry.get(stamp)
         if joints is None or odometry is None:
             return
