@@ -1,28 +1,19 @@
-# scripts/iauv mission: the task of the paper's section "Task description" and what it sets on each node.
-# `--config FILE` merges a file of the same shape over this one.
+# scripts/iauv mission: how the mission runs and what it sets on each node (schema:
+# scripts/iauv_tools/launch/mission_config.py). `--config FILE` merges a file of the same shape over this
+# one; every key is checked before anything starts.
 mission:
   post_completion_time: 5.0     # [s of sim time] keep carrying after COMPLETED (or holding after ABORTED)
-  wall_timeout: 3600.0          # [s] the whole mission, however slow the machine
+  wall_timeout: 3600.0          # [s, wall] the whole mission, however slow the machine
   failure_grace: 10.0           # [s, wall] after a process died, for the others to carry out the safe abort
-                                # (a dead node stalls lockstep: each tick then waits the simulator's timeout)
-  startup_timeout: 120.0        # [s] for every node to appear
+  startup_timeout: 120.0        # [s, wall] for the stack to become ready and the first tick to come
   progress_period: 2.0          # [s, wall] of the progress line
-  phases:
-    seen_frames: 2
-    seen_sigma: 0.05            # [m] POSIT's position sigma below which an estimate means "in view"
-    threshold_distance: 1.0     # [m] the hemisphere around the object that starts the positioning
-    lost_time: 3.0
-    aligned_angle: 0.15
-    aligned_offset: 0.015
-    aligned_height: 0.02
-    aligned_time: 0.3
-    grip_fraction: 0.6
-    grip_time: 0.3
-    slip_fraction: 0.2
-    slip_time: 0.5
-    carried_distance: 0.03
-    carried_time: 0.5
-    timeouts: {NAVIGATION: 60.0, TRACKING: 40.0, POSITIONING: 15.0, GRASPING: 10.0, LIFTING: 15.0}
+  # The stack's nodes in one process and one executor (composed, as a component container hosts them)
+  # or one process each (separate); docs/architecture.md gives the measured difference.
+  processes: composed
+  # Free disk space needed before the start: a mission bag holds about bag_rate of data per second of
+  # sim time (the camera's images are most of it), and a mission lasts up to expected_duration.
+  bag_rate: 11.0                # [MB per s of sim time]
+  expected_duration: 60.0       # [s of sim time]
 
 # --sensors ideal: the paper's "ideal sensors" are the simulator's sensors with their noise set to zero,
 # and a navigation filter told so (a small floor keeps its covariances well conditioned).
@@ -42,7 +33,8 @@ ideal_sensors:
     accel_noise: 1.0e-4
     gyro_noise: 1.0e-5
 
-# Every mission run sets these (besides the cruise speed and the seed from the command line).
-nodes:
-  simulator:
-    startup_settle: 1.5         # [s, wall] lets the recorder and every node match the simulator's topics
+# Overrides of the packages' parameter files, one section per file: simulator (iauv_sim's scenario.yaml
+# and iauv.yaml), object (iauv_common's object.yaml: the simulator's object and perception's), navigation
+# and perception (iauv_perception's), control (iauv_control's: every controller and the sequencer),
+# sequencer (iauv_mission's), stack_node (iauv_common's: every node of the stack).
+parameters: {}

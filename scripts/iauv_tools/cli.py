@@ -62,11 +62,30 @@ def add_mission(sub: argparse._SubParsersAction) -> None:
         "(navigation, tracking, positioning, grasping, lifting and carrying), record a bag, and write "
         "metrics and figures into the output directory.",
     )
-    parser.add_argument("--speed", type=float, default=0.25, help="cruise speed in m/s (default 0.25)")
+    parser.add_argument(
+        "--speed",
+        type=float,
+        default=0.25,
+        help="cruise speed in m/s, in (0, 0.5] (default 0.25; the paper flies 0.1, 0.2 and 0.25, and "
+        "docs/results.md gives how often the grasp works beyond)",
+    )
     parser.add_argument("--seed", type=int, default=1, help="seed of every random generator (default 1)")
     parser.add_argument("--sensors", choices=("ideal", "noisy"), default="ideal", help="sensor noise (default ideal)")
+    parser.add_argument(
+        "--stepping",
+        choices=("lockstep", "realtime"),
+        default=None,
+        help="lockstep (the default: reproducible, as fast as the machine allows) or realtime (the simulator "
+        "runs free on the wall clock, as every other simulator and a real vehicle do)",
+    )
+    parser.add_argument(
+        "--processes",
+        choices=("composed", "separate"),
+        default=None,
+        help="the stack's nodes in one process (composed, the default of config/mission.yaml) or one each",
+    )
     parser.add_argument("--out", default=None, help="output directory (default results/mission-<time>)")
-    parser.add_argument("--config", default=None, help="a mission YAML file overriding the defaults")
+    parser.add_argument("--config", default=None, help="a mission YAML file merged over config/mission.yaml")
     parser.add_argument(
         "--external-sim",
         action="store_true",
@@ -92,6 +111,13 @@ def add_record(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--duration", type=positive_float, default=None, help="stop after this many wall seconds")
     parser.add_argument(
         "--use-sim-time", action="store_true", help="stamp messages with sim time from /clock (log time = sim time)"
+    )
+    parser.add_argument(
+        "--ready-namespace",
+        default=None,
+        metavar="NS",
+        help="take part in the stack's start-up handshake in namespace NS (ready once subscribed to every "
+        "topic NS/simulator/info lists)",
     )
 
 

@@ -12,10 +12,10 @@ from iauv_tools.domains import acquire_domain_id
 
 # Subcommands whose implementation is a module run by the venv's interpreter.
 MODULE_COMMANDS = {
-    "mission": "iauv_tools.mission",
-    "record": "iauv_tools.recorder",
-    "replay": "iauv_tools.replay",
-    "bag": "iauv_tools.bag_info",
+    "mission": "iauv_tools.launch.mission",
+    "record": "iauv_tools.bags.recorder",
+    "replay": "iauv_tools.bags.replay",
+    "bag": "iauv_tools.bags.info",
     "report": "iauv_tools.report",
     "bench": "iauv_tools.bench",
 }

@@ -11,8 +11,9 @@ from contextlib import contextmanager, suppress
 from typing import Any
 
 import rclpy
+from iauv_common.ros.executor import LeanExecutor
 from rclpy.context import Context
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -26,7 +27,7 @@ class Harness:
         rclpy.init(context=self.context)
         # rclpy's MultiThreadedExecutor contends for the GIL so much that lockstep ticks time out; one
         # executor thread serves every test node, and the simulator steps in a thread of its own.
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = LeanExecutor(context=self.context)
         self.nodes: list[Node] = []
         self.thread = threading.Thread(target=self._spin, daemon=True)
         self.thread.start()
@@ -47,7 +48,7 @@ class Harness:
 
     def simulator(self, **parameters: Any) -> Simulator:
         overrides = [Parameter(name, value=value) for name, value in parameters.items()]
-        return self.add(Simulator(context=self.context, parameter_overrides=overrides))
+        return self.add(Simulator(context=self.context, parameter_overrides=overrides, namespace="iauv"))
 
     def close(self) -> None:
         for node in list(self.nodes):

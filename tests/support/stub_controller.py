@@ -31,7 +31,7 @@ class StubController(Node):
         hold_gain: float = 0.0,
         **node_options: object,
     ) -> None:
-        super().__init__("stub_controller", namespace="iauv", **node_options)
+        super().__init__("stub_controller", **node_options)
         self.hold_gain = hold_gain
         self.hold: dict[str, float] | None = None
         self.thrust = Float64MultiArray(data=thrust or [0.0] * 6)

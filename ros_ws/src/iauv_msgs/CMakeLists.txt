@@ -17,6 +17,9 @@ set(msg_files
   "msg/FingerState.msg"
   "msg/GripperState.msg"
   "msg/ArmState.msg"
+  "msg/Readiness.msg"
+  "msg/SimulatorInfo.msg"
+  "msg/ThrusterCommand.msg"
 )
 
 rosidl_generate_interfaces(${PROJECT_NAME}

@@ -1,12 +1,17 @@
-# Parameters of the controllers (vehicle_controller, arm_controller, gripper_controller).
-# Everything a controller needs about the vehicle that is not in robot_description lives here
-# (docs/interfaces.md, "Everything a controller needs about the robot"): thruster layout and limits,
-# the vehicle's hydrostatics for g(eta), gains. The thruster layout must match the vehicle's (for our
-# simulator, config/iauv.yaml of iauv_sim; test_control_config.py checks they agree).
+# Parameters of the controllers (vehicle_controller, arm_controller, gripper_controller) and of the
+# mission's sequencer, which all declare this whole file (schema iauv_control.config). Everything a
+# controller needs about the vehicle that is not in robot_description lives here (docs/interfaces.md,
+# "Everything a controller needs about the robot"): thruster layout and limits, the vehicle's
+# hydrostatics for g(eta), the drives' rotor inertia, gains. Masses, joint and torque limits and the
+# fingertip spheres come from robot_description. For our simulator the values here must agree with
+# its config/iauv.yaml: tests/workspace/test_configuration_consistency.py checks they do.
 /**:
   ros__parameters:
-    control_period: 0.01          # [s] one lockstep tick; each tick is answered once its inputs are in
-    wait_for_phase: true          # also wait for mission/phase of the tick (the orchestrator drives the task)
+    control_period: 0.01          # [s] one tick; each tick is answered once its inputs are in
+    wait_for_phase: true          # wait for the phase the sequencer published for the previous tick
+    # thrusters/command_stamped (contract v2), the unstamped thrusters/command (v1), or auto: stamped
+    # once simulator/info says the simulator speaks v2
+    thrust_command: auto
     # The vehicle's pose the controllers act on: navigation/odom_local, IMU and DVL dead reckoning that no
     # GPS fix moves (the path starts where the vehicle starts, and the hand needs the object relative to
     # the vehicle), or navigation/odom, fused with GPS and pressure (GPS sigma 1.2 m: each fix nudges it,
@@ -83,7 +88,6 @@
       joint_inertia_floor: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3]
       joint_integral_limit: 30.0  # [N m]
       armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
-      effort_limit: [50.0, 50.0, 20.0, 40.0, 20.0, 25.0, 10.0]   # [N m], the drives' saturation
       # Trajectories (eqs 21-23): durations of the blends towards each phase's goal [s]
       tracking_time: 3.0
       positioning_time: 3.0
@@ -115,10 +119,15 @@
       reach_beyond: 0.01          # [m] the closing targets lie this far past the planned contacts (the
                                   # palm's tracking error while the vehicle passes is ~5 mm)
       contact_threshold: 0.5      # [N] sensed force that means contact
-      torque_limit: 2.0           # [N m], the finger drives' saturation
       armature: 6.5e-4            # [kg m^2] the finger drives' reflected rotor inertia
       open: [0.9, -0.9]           # joint angles of an open finger [rad]: tip 6.4 cm from the hand's axis
-      fingertip_radius: 0.0075    # [m] the tip spheres (not in the URDF, which has frames only)
       close_time: 1.2             # [s] blend from open to the contact targets
       close_delay: 1.2            # [s] after the descent starts, the fingers start closing
       open_time: 1.0              # [s]
+
+    # The object's pose in world from the camera's estimates (iauv_control.object_track): a Kalman
+    # filter on a constant (the object rests on the floor until grasped) with a little process noise.
+    tracking:
+      position_drift: 0.01        # [m/sqrt(s)] how fast the track may forget its position
+      angle_drift: 0.01           # [rad/sqrt(s)] and its orientation
+      restart_after: 3            # consecutive rejected estimates restart the track

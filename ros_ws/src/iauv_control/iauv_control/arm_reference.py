@@ -26,17 +26,17 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from iauv_common.contract import Phase
+from iauv_common.robot_model import RobotModel
 from numpy.typing import NDArray
 
 from iauv_control.clik import Clik
 from iauv_control.grasp_targets import GraspGeometry, raised, turn_about_z, turn_for_palm
 from iauv_control.object_track import relative_twist_of_fixed_point
-from iauv_control.robot_model import RobotModel
 from iauv_control.trajectory import PoseTrajectory, blend
 
 Array = NDArray[np.float64]
-IDLE, NAVIGATION, TRACKING, POSITIONING, GRASPING, LIFTING, COMPLETED, ABORTED = range(8)
-JOINT_SPACE = (IDLE, NAVIGATION, ABORTED)
+JOINT_SPACE = (Phase.IDLE, Phase.NAVIGATION, Phase.ABORTED)
 
 
 @dataclass(frozen=True)
@@ -111,7 +111,7 @@ class ArmReference:
         (only where it points matters), else the vertical, the axis of the object standing on the floor
         and of the cylinder carried upright. The arm has no joint about the hand's axis, so holding the
         hand's roll too would leave it unable to follow the object as the vehicle passes it."""
-        if phase == TRACKING:
+        if phase == Phase.TRACKING:
             return palm_ref.rotation[:, 0]
         return self.arm_from_world(world_from_base).rotation @ np.array([0.0, 0.0, 1.0])
 
@@ -190,7 +190,7 @@ class ArmReference:
         arm_from_world = self.arm_from_world(world_from_base)
         up = arm_from_world.rotation @ np.array([0.0, 0.0, 1.0])
         fresh = self.handled != phase
-        if phase == TRACKING:
+        if phase == Phase.TRACKING:
             target = arm_from_world.act(world_from_object.translation)
             watch = self.watch_point(target)
             return (
@@ -198,18 +198,18 @@ class ArmReference:
                 False,
                 m.tracking_time if fresh else None,
             )
-        if phase in (POSITIONING, GRASPING):
+        if phase in (Phase.POSITIONING, Phase.GRASPING):
             # The object is symmetric about its axis and the arm has no joint about the hand's axis:
             # following the object as the vehicle passes it turns the hand about the object's axis, so
             # the planned grasp turns with the hand (and the closed hand turns the object with it,
             # spinning it on the floor about its axis).
             palm_in_object = world_from_object.actInv(arm_from_world.inverse() * palm)
             self.turned = turn_about_z(grasp, turn_for_palm(grasp, palm_in_object))
-            if phase == POSITIONING:
+            if phase == Phase.POSITIONING:
                 duration = self.positioning_time(world_from_base, base_twist, world_from_object) if fresh else None
                 return raised(self.turned.palm, m.safety_height), True, duration
             return self.turned.palm, True, m.descend_time if fresh else None
-        if phase == LIFTING:
+        if phase == Phase.LIFTING:
             # First straight up where the object lay (in the world, not with the vehicle: dragging the
             # object along the floor would load the grip with the floor's friction), then to the carry
             # pose, which accelerates the lifted object to the vehicle's speed.

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from iauv_common.contract import ARM_JOINTS
+from iauv_common.robot_model import RobotModel
 from numpy.typing import NDArray
-
-from iauv_control.robot_model import ARM_JOINTS, RobotModel
 
 Array = NDArray[np.float64]
 

@@ -19,8 +19,7 @@ import math
 
 import numpy as np
 import pinocchio as pin
-
-from iauv_control.robot_model import FingerGeometry
+from iauv_common.robot_model import FingerGeometry
 
 
 def frame8_origin(tip: pin.SE3, g: FingerGeometry) -> np.ndarray:

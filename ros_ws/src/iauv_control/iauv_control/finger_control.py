@@ -14,10 +14,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from iauv_common.robot_model import FingerGeometry
 from numpy.typing import NDArray
 
 from iauv_control import finger_kinematics as fk
-from iauv_control.robot_model import FingerGeometry
 
 Array = NDArray[np.float64]
 

@@ -6,9 +6,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from iauv_common.robot_model import FingerGeometry
 from numpy.typing import NDArray
-
-from iauv_control.robot_model import FingerGeometry
 
 Array = NDArray[np.float64]
 

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from iauv_common.robot_model import FingerGeometry
 from numpy.typing import NDArray
 
 from iauv_control.decoupling import palm_from_fingertips
-from iauv_control.robot_model import FingerGeometry
 
 Array = NDArray[np.float64]
 DOWNWARD = np.array([0.0, 0.0, -1.0])  # the default approach: from above

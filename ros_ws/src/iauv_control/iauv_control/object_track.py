@@ -17,12 +17,15 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from iauv_common.contract import Phase
 
 GATE = 16.27  # chi-square 99.9% with 3 degrees of freedom
+# From the grasp on the hand hides the object and holds it: its estimates no longer move the track.
+FROZEN_PHASES = (Phase.GRASPING, Phase.LIFTING, Phase.COMPLETED)
 
 
 class ObjectTrack:
-    def __init__(self, position_drift: float = 0.01, angle_drift: float = 0.01, restart_after: int = 3) -> None:
+    def __init__(self, position_drift: float, angle_drift: float, restart_after: int) -> None:
         """Args: position_drift [m/sqrt(s)], angle_drift [rad/sqrt(s)]: how fast the track may forget;
         restart_after: consecutive rejected estimates that restart the track."""
         self.position_drift = position_drift
@@ -74,6 +77,13 @@ class ObjectTrack:
         self.last_time = time
         self.accepted += 1
         return True
+
+    def observe(
+        self, time: float, phase: Phase, world_from_camera: pin.SE3, camera_from_object: pin.SE3, covariance: np.ndarray
+    ) -> bool:
+        """One frame's estimate, taken unless the phase freezes the track (FROZEN_PHASES). Returns whether
+        it was fused."""
+        return phase not in FROZEN_PHASES and self.update(time, world_from_camera, camera_from_object, covariance)
 
     def position_sigma(self) -> float:
         """Largest standard deviation of the tracked position [m]."""

@@ -11,50 +11,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from iauv_common.geometry import FLIP, kinematic_jacobian, quaternion_to_matrix, roll_pitch_yaw, wrap_angle
 from numpy.typing import NDArray
 
 from iauv_control.pid import PidGains, VectorPid
 from iauv_control.thruster_allocation import ThrusterAllocation
 
 Array = NDArray[np.float64]
-FLIP = np.diag([1.0, -1.0, -1.0])
-
-
-def quaternion_to_matrix(q: Array) -> Array:
-    """Rotation matrix of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = q
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def euler_zyx(rotation: Array) -> Array:
-    """Roll, pitch, yaw [rad] (Fossen's zyx convention, R = Rz(psi) Ry(theta) Rx(phi))."""
-    pitch = math.asin(max(-1.0, min(1.0, -rotation[2, 0])))
-    return np.array([math.atan2(rotation[2, 1], rotation[2, 2]), pitch, math.atan2(rotation[1, 0], rotation[0, 0])])
-
-
-def euler_rate_matrix(euler: Array) -> Array:
-    """T(eta_2) of eq 2: d(Theta)/dt = T(Theta) omega (Fossen 2011, eq 2.41)."""
-    phi, theta, _ = euler
-    sphi, cphi, ttheta, ctheta = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
-    return np.array([[1.0, sphi * ttheta, cphi * ttheta], [0.0, cphi, -sphi], [0.0, sphi / ctheta, cphi / ctheta]])
-
-
-def kinematic_jacobian(euler: Array) -> Array:
-    """J_b^n(eta_2) of eq 2 = diag(R_b^n(Theta), T(Theta)), 6x6."""
-    phi, theta, psi = euler
-    rz = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0], [0.0, 0.0, 1.0]])
-    ry = np.array([[math.cos(theta), 0.0, math.sin(theta)], [0.0, 1.0, 0.0], [-math.sin(theta), 0.0, math.cos(theta)]])
-    rx = np.array([[1.0, 0.0, 0.0], [0.0, math.cos(phi), -math.sin(phi)], [0.0, math.sin(phi), math.cos(phi)]])
-    jacobian = np.zeros((6, 6))
-    jacobian[:3, :3] = rz @ ry @ rx
-    jacobian[3:, 3:] = euler_rate_matrix(euler)
-    return jacobian
 
 
 @dataclass(frozen=True)
@@ -69,7 +32,7 @@ class VehicleState:
     def ned(self) -> tuple[Array, Array]:
         """eta = [x, y, z, phi, theta, psi] in world_ned and nu = [u, v, w, p, q, r] in base_link_frd."""
         rotation = FLIP @ quaternion_to_matrix(self.orientation) @ FLIP
-        eta = np.concatenate([FLIP @ self.position, euler_zyx(rotation)])
+        eta = np.concatenate([FLIP @ self.position, roll_pitch_yaw(rotation)])
         nu = np.concatenate([FLIP @ self.linear_velocity, FLIP @ self.angular_velocity])
         return eta, nu
 
@@ -100,10 +63,6 @@ class RestoringForces:
                 -(xg * w - xb * b) * cth * sph - (yg * w - yb * b) * sth,
             ]
         )
-
-
-def wrap_angle(angle: Array) -> Array:
-    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class VehicleController:

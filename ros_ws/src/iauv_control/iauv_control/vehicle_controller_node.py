@@ -2,7 +2,8 @@
 the navigation's estimate (odometry_topic), following the reference it publishes on
 control/vehicle_reference: a straight path at constant depth with the paper's speed profile (5 s of
 trapezoidal acceleration, then cruise, never stopping), started by the mission's navigation phase; a
-safe abort ramps the speed down and holds.
+safe abort ramps the speed down and holds. Thrust goes out stamped with its tick on
+thrusters/command_stamped (contract v2) or unstamped on thrusters/command (v1).
 """
 
 from __future__ import annotations
@@ -10,28 +11,23 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from iauv_common import contract
+from iauv_common.contract import Phase
+from iauv_common.parameter_files import package_defaults
+from iauv_common.ros.conversions import odometry, quaternion_of, to_stamp, vector_of
+from iauv_common.ros.parameters import node_config
+from iauv_common.ros.qos import RELIABLE
+from iauv_common.ros.spinning import run_node
+from iauv_common.ros.ticked_node import Tick, TickedNode
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from iauv_control.pid import PidGains
-from iauv_control.ros_support import (
-    RELIABLE,
-    SENSOR,
-    declare_defaults,
-    load_defaults,
-    quaternion_of,
-    run_node,
-    stamp_ns,
-    to_stamp,
-    vector_of,
-)
-from iauv_control.thruster_allocation import ThrusterAllocation
-from iauv_control.tick_sync import TickSynchronizer
+from iauv_control.config import ControlParameters
 from iauv_control.trajectory import SpeedProfile
-from iauv_control.vehicle_control import FLIP, RestoringForces, VehicleController, VehicleState
-from iauv_msgs.msg import MissionPhase
+from iauv_control.vehicle_control import VehicleController, VehicleState
+from iauv_msgs.msg import ThrusterCommand
+
+MOVING = (Phase.NAVIGATION, Phase.TRACKING, Phase.POSITIONING, Phase.GRASPING, Phase.LIFTING, Phase.COMPLETED)
 
 
 def state_of(message: Odometry) -> VehicleState:
@@ -41,115 +37,80 @@ def state_of(message: Odometry) -> VehicleState:
     )
 
 
-class VehicleControllerNode(Node):
+class VehicleControllerNode(TickedNode):
     def __init__(self, **node_options: object) -> None:
-        super().__init__("vehicle_controller", namespace="iauv", **node_options)
-        p = declare_defaults(
-            self,
-            {
-                k: v
-                for k, v in load_defaults("iauv_control", "control").items()
-                if k in ("control_period", "wait_for_phase", "odometry_topic", "vehicle", "reference")
-            },
+        super().__init__("vehicle_controller", **node_options)
+        self.config = c = node_config(self, ControlParameters, package_defaults("iauv_control", "control"))
+        self.period = c.control_period
+        self.controller = VehicleController(
+            c.vehicle.pid_gains(), c.vehicle.restoring(), c.vehicle.thrusters.allocation()
         )
-        v, r = p["vehicle"], p["reference"]
-        self.period = float(p["control_period"])
-        if not self.period > 0.0:
-            raise ValueError("control_period must be positive")
-        vectors = {k: np.asarray(v[k], dtype=float) for k in ("kp", "ki", "kd", "output_limit", "integral_limit")}
-        if any(vec.shape != (6,) or np.any(vec < 0.0) for vec in vectors.values()):
-            raise ValueError("vehicle gains and limits need 6 values >= 0")
-        gains = PidGains(
-            vectors["kp"], vectors["ki"], vectors["kd"], vectors["output_limit"], vectors["integral_limit"]
-        )
-        weight = float(v["mass"]) * float(v["gravity"])
-        restoring = RestoringForces(
-            weight,
-            float(v["buoyancy_ratio"]) * weight,
-            np.zeros(3),
-            FLIP @ np.asarray(v["centre_of_buoyancy"], dtype=float),
-        )
-        t = v["thrusters"]
-        allocation = ThrusterAllocation(
-            np.asarray(t["positions"], float).reshape(-1, 3),
-            np.asarray(t["directions"], float).reshape(-1, 3),
-            float(t["max_thrust"]),
-        )
-        self.controller = VehicleController(gains, restoring, allocation)
-        self.profile = SpeedProfile(float(r["cruise_speed"]), float(r["acceleration_time"]), float(r["jerk_fraction"]))
-        self.heading = float(r["heading"])
-        self.depth = float(r["depth"])
-        self.sync = TickSynchronizer(["navigation"] + (["phase"] if bool(p["wait_for_phase"]) else []))
-        self.odometry: dict[int, Odometry] = {}
-        self.phase = MissionPhase.IDLE
+        self.profile = self.new_profile()
         self.start: np.ndarray | None = None
-        self.thrust_pub = self.create_publisher(Float64MultiArray, "thrusters/command", RELIABLE)
-        self.reference_pub = self.create_publisher(Odometry, "control/vehicle_reference", RELIABLE)
-        self.create_subscription(Odometry, str(p["odometry_topic"]), self.on_odometry, RELIABLE)
-        self.create_subscription(MissionPhase, "mission/phase", self.on_phase, RELIABLE)
-        self.create_subscription(JointState, "joint_states", self.on_tick, SENSOR)
+        self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, RELIABLE)
+        self.thrust_v1_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, RELIABLE)
+        self.reference_pub = self.create_publisher(Odometry, contract.VEHICLE_REFERENCE, RELIABLE)
+        self.start_ticking(odometry_topic=c.odometry_topic, phase=True, wait_for_phase=c.wait_for_phase)
 
-    def on_odometry(self, message: Odometry) -> None:
-        stamp = stamp_ns(message.header.stamp)
-        self.odometry[stamp] = message
-        if self.start is None:
-            self.start = vector_of(message.pose.pose.position)
-        self.sync.note("navigation", stamp)
-        self.answer()
+    def new_profile(self) -> SpeedProfile:
+        r = self.config.reference
+        return SpeedProfile(r.cruise_speed, r.acceleration_time, r.jerk_fraction)
 
-    def on_phase(self, message: MissionPhase) -> None:
-        now = stamp_ns(message.header.stamp)
-        if message.phase in (
-            MissionPhase.NAVIGATION,
-            MissionPhase.TRACKING,
-            MissionPhase.POSITIONING,
-            MissionPhase.GRASPING,
-            MissionPhase.LIFTING,
-            MissionPhase.COMPLETED,
-        ):
-            self.profile.start(now * 1e-9)
-        elif message.phase == MissionPhase.ABORTED:
-            self.profile.stop(now * 1e-9)
-        self.phase = message.phase
-        self.sync.note("phase", now)
-        self.answer()
+    def on_restart(self) -> None:
+        super().on_restart()
+        self.profile = self.new_profile()
+        self.start = None
+        self.controller.pid.reset()
 
-    def on_tick(self, message: JointState) -> None:
-        self.sync.start_tick(stamp_ns(message.header.stamp))
-        self.answer()
+    def stamped(self) -> bool:
+        """Whether thrust goes out stamped (contract v2)."""
+        mode = self.config.thrust_command
+        if mode == "auto":
+            return self.simulator is not None and self.simulator.contract_version >= 2
+        return mode == "stamped"
 
     def reference(self, now: float) -> VehicleState:
         distance, speed, _ = self.profile.sample(now)
         start = self.start if self.start is not None else np.zeros(3)
-        direction = np.array([math.cos(self.heading), math.sin(self.heading), 0.0])
-        position = np.array([start[0], start[1], self.depth]) + distance * direction
-        half = 0.5 * self.heading
+        heading, depth = self.config.reference.heading, self.config.reference.depth
+        direction = np.array([math.cos(heading), math.sin(heading), 0.0])
+        position = np.array([start[0], start[1], depth]) + distance * direction
+        half = 0.5 * heading
         return VehicleState(
             position, np.array([0.0, 0.0, math.sin(half), math.cos(half)]), np.array([speed, 0.0, 0.0]), np.zeros(3)
         )
 
-    def answer(self) -> None:
-        tick = self.sync.ready()
-        if tick is None:
+    def answer(self, tick: Tick) -> None:
+        if tick.odometry is None:
             return
-        self.sync.answer(tick)
-        odometry = self.odometry.get(tick)
-        self.odometry = {s: m for s, m in self.odometry.items() if s >= tick}
-        if odometry is None:
-            return
-        reference = self.reference(tick * 1e-9)
-        thrust, _ = self.controller.update(state_of(odometry), reference, self.period)
-        self.thrust_pub.publish(Float64MultiArray(data=[float(x) for x in thrust]))
-        message = Odometry()
-        message.header.stamp, message.header.frame_id, message.child_frame_id = to_stamp(tick), "world", "base_link"
-        pose = message.pose.pose
-        pose.position.x, pose.position.y, pose.position.z = (float(x) for x in reference.position)
-        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (
-            float(x) for x in reference.orientation
+        if self.start is None:
+            self.start = vector_of(tick.odometry.pose.pose.position)
+        phase = tick.phase
+        if phase.phase in MOVING:
+            self.profile.start(phase.start)
+        elif phase.phase == Phase.ABORTED:
+            self.profile.stop(phase.start)
+        reference = self.reference(tick.time)
+        thrust, _ = self.controller.update(state_of(tick.odometry), reference, self.period)
+        values = [float(x) for x in thrust]
+        if self.stamped():
+            command = ThrusterCommand(thrust=values)
+            command.header.stamp = to_stamp(tick.stamp)
+            self.thrust_pub.publish(command)
+        else:
+            self.thrust_v1_pub.publish(Float64MultiArray(data=values))
+        self.reference_pub.publish(
+            odometry(
+                tick.stamp,
+                contract.WORLD,
+                contract.BASE_LINK,
+                reference.position,
+                reference.orientation,
+                reference.linear_velocity,
+                reference.angular_velocity,
+            )
         )
-        message.twist.twist.linear.x = float(reference.linear_velocity[0])
-        self.reference_pub.publish(message)
 
 
 def main(args: list[str] | None = None) -> None:
-    run_node(VehicleControllerNode, args)
+    run_node(VehicleControllerNode, args, "vehicle_controller")

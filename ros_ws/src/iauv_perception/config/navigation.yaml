@@ -1,6 +1,8 @@
-# Navigation filter (navigation node). The datum, the origin's depth and the sensor positions describe
-# this vehicle and world (they match iauv_sim's config: test_perception_config.py checks it); the sigmas
-# are the paper's sensors (section "I-AUV model").
+# Navigation filter (navigation node; schema iauv_perception.config). The datum and the origin's depth
+# describe the world the vehicle is in (for our simulator they must equal its sensors.gps.datum_* and
+# scenario.initial_depth: tests/workspace/test_configuration_consistency.py checks the files, and a
+# mission refuses a --config that makes them differ); the sensors' mounting positions come from
+# robot_description; the sigmas are the paper's sensors (section "I-AUV model").
 /**:
   ros__parameters:
     datum_latitude: 44.095        # [deg] latitude of the world origin
@@ -18,9 +20,6 @@
     dvl_sigma: 0.001              # [m/s] 0.1 cm/s (Teledyne Explorer)
     depth_sigma: 0.3              # [m] (STS DTM)
     gps_sigma: 1.2                # [m] (Adafruit GPS)
-    dvl_position: [0.0, 0.0, -0.2]         # base_link [m]
-    pressure_position: [-0.35, 0.0, 0.0]
-    gps_position: [-0.3, 0.0, 0.3]
     initial_position_sigma: 0.05  # [m]: the vehicle starts at the world origin (its definition)
     initial_velocity_sigma: 0.05  # [m/s]: at rest
     reopen_after: 5               # the 5th gate failure in a row of one sensor is fused anyway (an

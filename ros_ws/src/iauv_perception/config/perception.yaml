@@ -1,4 +1,5 @@
-# Pose estimation (pose_estimation node) and grasp planning (grasp_planner node).
+# Pose estimation (pose_estimation node) and grasp planning (grasp_planner node); schema
+# iauv_perception.config. The object they know is iauv_common's config/object.yaml.
 /**:
   ros__parameters:
     detector:
@@ -22,5 +23,6 @@
       threshold: 0.05             # alpha [N]
       max_iterations: 500
       safety_distance: 0.01       # [m] kept from the surface during the iterations
+      direction_cone: 0.7853981633974483   # [rad] a step may deviate 45 deg from the tangential force
       # Initial candidates, object frame [x, y, z] x 3: deliberately not equilateral (Figures 24-25)
       initial_candidates: [0.025, 0.0, 0.02, 0.0192, 0.0161, -0.01, -0.0234, -0.0088, 0.005]

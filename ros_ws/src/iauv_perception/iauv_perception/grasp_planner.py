@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from iauv_perception.config import Planner
 from iauv_perception.surfaces import Surface
 
 Array = NDArray[np.float64]
@@ -38,18 +39,6 @@ Z_AXIS = np.array([0.0, 0.0, 1.0])
 ORIGIN.setflags(write=False)
 Z_AXIS.setflags(write=False)
 CONTACTS = 3
-
-
-@dataclass(frozen=True)
-class PlannerConfig:
-    k_cm: float = 200.0  # [N/m]
-    k_a: float = 1.0  # [N]
-    k_e: float = 1.0  # [N/rad]
-    k_beta: float = 3.0  # [N/rad]
-    threshold: float = 0.05  # alpha [N]
-    max_iterations: int = 500
-    safety_distance: float = 0.01  # [m]
-    direction_cone: float = math.radians(45.0)  # a step may deviate this much from f_vt
 
 
 @dataclass(frozen=True)
@@ -95,7 +84,7 @@ def quality(points: Array, centre_of_mass: Array, axis: Array) -> tuple[float, f
     return q1, q2, q3
 
 
-def virtual_forces(points: Array, normals: Array, centre_of_mass: Array, axis: Array, c: PlannerConfig) -> Array:
+def virtual_forces(points: Array, normals: Array, centre_of_mass: Array, axis: Array, c: Planner) -> Array:
     """f_v^i of eq 41 for three candidates (in counter-clockwise order about the plane's normal)."""
     n_n = plane_normal(points, axis)
     projection = centre_of_mass - ((centre_of_mass - points[0]) @ n_n) * n_n
@@ -131,9 +120,9 @@ def step_towards(surface: Surface, index: int, direction: Array, cone: float) ->
 def plan_grasp(
     surface: Surface,
     initial: Array,
+    config: Planner,
     centre_of_mass: Array = ORIGIN,
     axis: Array = Z_AXIS,
-    config: PlannerConfig = PlannerConfig(),
 ) -> GraspPlan:
     """Run the planner from three initial candidate points (object frame; the nearest surface points
     are taken)."""

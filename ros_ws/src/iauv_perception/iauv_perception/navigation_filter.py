@@ -11,11 +11,15 @@ gate is no outlier: the filter is the one that is wrong (overconfident), so its 
 up (by powers of two) until the innovation passes the gate, and the measurement is fused. Without
 this, a filter with a tight sigma and no position fix could lock itself out of the DVL and
 dead-reckon on the IMU alone. A sensor that falls silent just stops updating; the prediction
-carries the estimate (DVL dead reckoning through GPS or pressure dropouts, and so on).
+carries the estimate (DVL dead reckoning through GPS or pressure dropouts, and so on). A
+non-finite input is refused, and a state that goes non-finite anyway is caught where it happens: the
+filter goes back to its last finite state with its covariance inflated and counts the reset, so that
+nothing non-finite ever leaves it.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -25,10 +29,10 @@ from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 GATE = {1: 10.83, 2: 13.82, 3: 16.27}  # chi-square 99.9% quantiles by degrees of freedom
-
-
-def skew(v: Array) -> Array:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+STATE = ("position", "velocity", "rotation", "accel_bias", "gyro_bias", "covariance", "time")
+STATE += ("angular_velocity", "previous_angular_velocity", "specific_force")
+RESET_INFLATION = 4.0  # the covariance after a reset, times that of the last finite state
+skew = pin.skew
 
 
 @dataclass(frozen=True)
@@ -75,6 +79,9 @@ class NavigationFilter:
     specific_force: Array = field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))
     rejections: Rejections = field(default_factory=Rejections)
     consecutive: Rejections = field(default_factory=Rejections)  # rejections in a row, per sensor
+    refused_inputs: int = 0  # non-finite measurements refused
+    resets: int = 0  # non-finite states caught (back to the last finite one)
+    _last_finite: dict[str, object] | None = None
 
     def __post_init__(self) -> None:
         c = self.config
@@ -90,6 +97,31 @@ class NavigationFilter:
         self.covariance = np.diag(diagonal)
         self.specific_force = np.array([0.0, 0.0, c.gravity])
 
+    # -- guarding against non-finite values --------------------------------------------------------
+    def is_finite(self) -> bool:
+        return all(np.all(np.isfinite(getattr(self, name))) for name in STATE if getattr(self, name) is not None)
+
+    def guard(self) -> bool:
+        """Keep the state when it is finite; otherwise go back to the last finite one (covariance
+        inflated) and count a reset. Returns True when it reset."""
+        if self.is_finite():
+            self._last_finite = {name: copy.deepcopy(getattr(self, name)) for name in STATE}
+            return False
+        if self._last_finite is None:
+            raise FloatingPointError("the navigation filter was never finite")
+        for name, value in self._last_finite.items():
+            setattr(self, name, copy.deepcopy(value))
+        self.covariance = self.covariance * RESET_INFLATION
+        self.resets += 1
+        return True
+
+    def _refuse(self, *values: object) -> bool:
+        """Count and refuse a measurement with a non-finite value."""
+        if all(v is None or np.all(np.isfinite(np.asarray(v, dtype=float))) for v in values):
+            return False
+        self.refused_inputs += 1
+        return True
+
     # -- prediction ------------------------------------------------------------------------------
     def predict(self, time: float, specific_force: Array | None = None, angular_velocity: Array | None = None) -> None:
         """Propagate to `time` [s] with the IMU sample stamped `time`: the mean specific force [m/s^2] and
@@ -97,6 +129,8 @@ class NavigationFilter:
         IMU's increments give them (docs/interfaces.md, imu/data). Without a sample, the last is held.
         The rotation is integrated exactly for a constant rate and the specific force is applied at the
         mid-interval attitude, so the prediction is exact for the sensor's own increments."""
+        if self._refuse(specific_force, angular_velocity):
+            specific_force = angular_velocity = None
         if specific_force is not None:
             self.specific_force = np.asarray(specific_force, dtype=float)
         if angular_velocity is not None:
@@ -137,6 +171,8 @@ class NavigationFilter:
 
     # -- updates ---------------------------------------------------------------------------------
     def _update(self, residual: Array, h: Array, variance: Array, kind: str) -> bool:
+        if self._refuse(residual):
+            return False
         s = h @ self.covariance @ h.T + variance
         distance = float(residual @ np.linalg.solve(s, residual))
         gate = GATE[len(residual)]
@@ -218,16 +254,3 @@ class NavigationFilter:
         self.covariance[6:9, :] = 0.0
         self.covariance[:, 6:9] = 0.0
         self.covariance[6:9, 6:9] = np.eye(3) * self.config.orientation_sigma**2
-
-
-def geodetic_to_local(latitude: float, longitude: float, latitude0: float, longitude0: float) -> tuple[float, float]:
-    """East and north [m] of a point from a datum, tangent plane with WGS-84 radii of curvature at the datum."""
-    a, e2 = 6378137.0, 6.69437999014e-3
-    phi = math.radians(latitude0)
-    s2 = math.sin(phi) ** 2
-    meridian = a * (1.0 - e2) / (1.0 - e2 * s2) ** 1.5
-    prime_vertical = a / math.sqrt(1.0 - e2 * s2)
-    return (
-        math.radians(longitude - longitude0) * prime_vertical * math.cos(phi),
-        math.radians(latitude - latitude0) * meridian,
-    )

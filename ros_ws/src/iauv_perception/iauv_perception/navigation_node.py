@@ -1,144 +1,174 @@
-"""Navigation node: navigation/odom from gps/fix, pressure, imu/data and dvl/twist (iauv_perception.
-navigation_filter). It publishes once per IMU sample, stamped with it; a measurement is fused with the
-next IMU sample after it arrives (at most one IMU period late). A tick without an IMU sample (seen on
-joint_states) still gets an estimate, predicted without it, so a dropout never stalls the controllers.
+"""Navigation node: navigation/odom from gps/fix, pressure, imu/data and dvl/twist
+(iauv_perception.navigation_filter), one estimate per tick, stamped with it.
+
+At each tick it takes the IMU samples and the measurements stamped at or before the tick, in stamp
+order (each IMU sample predicts, the measurements up to it are fused, then its orientation), and
+predicts the rest of the way to the tick: the estimate of tick t is exact for our simulator, whose
+samples carry the tick's stamp, and correct for a world whose sensors keep their own clock. A tick
+without an IMU sample still gets an estimate, predicted with the last one, so a dropout never stalls
+the controllers. The sensors' mounting positions come from robot_description.
 
 Beside it, navigation/odom_local (frame `odom`, as REP-105's odom frame) is the same filter without the
 absolute position fixes (GPS, pressure): IMU and DVL dead reckoning, which drifts by millimetres over a
-manipulation but never jumps. The arm uses it: the object's place relative to the vehicle is what the
-hand needs, and a GPS correction (sigma 1.2 m) moves the global estimate by centimetres in seconds.
+manipulation but never jumps. The controllers use it: the object's place relative to the vehicle is
+what the hand needs, and a GPS correction (sigma 1.2 m) moves the global estimate by centimetres in
+seconds. A filter whose state goes non-finite is set back to its last finite state, and says so.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 from geometry_msgs.msg import TwistWithCovarianceStamped
+from iauv_common import contract
+from iauv_common.geodesy import geodetic_to_local
+from iauv_common.geometry import matrix_to_quaternion
+from iauv_common.parameter_files import package_defaults
+from iauv_common.robot_model import RobotModel
+from iauv_common.ros.conversions import odometry, rotation_of, stamp_of, vector_of
+from iauv_common.ros.parameters import node_config
+from iauv_common.ros.qos import RELIABLE, SENSOR
+from iauv_common.ros.spinning import run_node
+from iauv_common.ros.ticked_node import Tick, TickedNode
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
-from sensor_msgs.msg import FluidPressure, Imu, JointState, NavSatFix, NavSatStatus
+from sensor_msgs.msg import FluidPressure, Imu, NavSatFix, NavSatStatus
 
-from iauv_control.ros_support import RELIABLE, SENSOR, declare_defaults, load_defaults, run_node, stamp_ns, to_stamp
-from iauv_control.vehicle_control import quaternion_to_matrix
-from iauv_perception.navigation_filter import FilterConfig, NavigationFilter, geodetic_to_local
+from iauv_perception.config import NavigationParameters
+from iauv_perception.navigation_filter import FilterConfig, NavigationFilter
+
+MEASUREMENT_ORDER = {"pressure": 0, "dvl": 1, "gps": 2}  # within one stamp
+BACKLOG = 1000  # samples kept while no tick consumes them (before the robot's description arrives)
 
 
-class Navigation(Node):
+class Navigation(TickedNode):
     def __init__(self, **node_options: object) -> None:
-        super().__init__("navigation", namespace="iauv", **node_options)
-        p = declare_defaults(self, load_defaults("iauv_perception", "navigation"))
-        if int(p["reopen_after"]) < 1:
-            raise ValueError("reopen_after must be at least 1")
-        for name in ("gps_sigma", "depth_sigma", "dvl_sigma", "orientation_sigma", "imu_rate"):
-            if not float(p[name]) > 0.0:
-                raise ValueError(f"{name} must be positive")
-        self.params = p
-        config = FilterConfig(
-            gravity=float(p["gravity"]),
-            accel_noise=float(p["accel_noise"]),
-            gyro_noise=float(p["gyro_noise"]),
-            accel_bias_walk=float(p["accel_bias_walk"]),
-            gyro_bias_walk=float(p["gyro_bias_walk"]),
-            imu_rate=float(p["imu_rate"]),
-            orientation_sigma=float(p["orientation_sigma"]),
-            dvl_sigma=float(p["dvl_sigma"]),
-            depth_sigma=float(p["depth_sigma"]),
-            gps_sigma=float(p["gps_sigma"]),
-            dvl_position=np.asarray(p["dvl_position"], float),
-            pressure_position=np.asarray(p["pressure_position"], float),
-            gps_position=np.asarray(p["gps_position"], float),
-            initial_position_sigma=float(p["initial_position_sigma"]),
-            initial_velocity_sigma=float(p["initial_velocity_sigma"]),
-            reopen_after=int(p["reopen_after"]),
+        super().__init__("navigation", robot=True, **node_options)
+        self.params = node_config(self, NavigationParameters, package_defaults("iauv_perception", "navigation"))
+        self.filter: NavigationFilter | None = None
+        self.local: NavigationFilter | None = None
+        self.samples: list[tuple[int, Imu]] = []
+        self.measurements: list[tuple[int, str, object]] = []
+        self.odom_pub = self.create_publisher(Odometry, contract.NAVIGATION_ODOM, RELIABLE)
+        self.local_pub = self.create_publisher(Odometry, contract.NAVIGATION_ODOM_LOCAL, RELIABLE)
+        self.create_subscription(Imu, contract.IMU, self.on_imu, SENSOR)
+        for topic, kind, message_type in (
+            (contract.PRESSURE, "pressure", FluidPressure),
+            (contract.DVL, "dvl", TwistWithCovarianceStamped),
+            (contract.GPS, "gps", NavSatFix),
+        ):
+            self.create_subscription(message_type, topic, lambda m, k=kind: self.on_measurement(k, m), SENSOR)
+        self.start_ticking()
+
+    def on_imu(self, message: Imu) -> None:
+        self.samples = self.samples[-BACKLOG:] + [(stamp_of(message), message)]
+
+    def on_measurement(self, kind: str, message: object) -> None:
+        self.measurements = self.measurements[-BACKLOG:] + [(stamp_of(message), kind, message)]
+
+    def filter_config(self, robot: RobotModel) -> FilterConfig:
+        p = self.params
+        return FilterConfig(
+            gravity=p.gravity,
+            accel_noise=p.accel_noise,
+            gyro_noise=p.gyro_noise,
+            accel_bias_walk=p.accel_bias_walk,
+            gyro_bias_walk=p.gyro_bias_walk,
+            imu_rate=p.imu_rate,
+            orientation_sigma=p.orientation_sigma,
+            dvl_sigma=p.dvl_sigma,
+            depth_sigma=p.depth_sigma,
+            gps_sigma=p.gps_sigma,
+            dvl_position=robot.sensor_positions[contract.DVL_FRAME],
+            pressure_position=robot.sensor_positions[contract.PRESSURE_FRAME],
+            gps_position=robot.sensor_positions[contract.GPS_FRAME],
+            initial_position_sigma=p.initial_position_sigma,
+            initial_velocity_sigma=p.initial_velocity_sigma,
+            reopen_after=p.reopen_after,
         )
-        self.filter = NavigationFilter(config)
-        self.local = NavigationFilter(config)
-        self.pending: list[tuple[int, str, object]] = []
-        self.initialised = False
-        self.published: int | None = None
-        self.odom_pub = self.create_publisher(Odometry, "navigation/odom", RELIABLE)
-        self.local_pub = self.create_publisher(Odometry, "navigation/odom_local", RELIABLE)
-        self.create_subscription(FluidPressure, "pressure", lambda m: self.buffer(m, "pressure"), SENSOR)
-        self.create_subscription(TwistWithCovarianceStamped, "dvl/twist", lambda m: self.buffer(m, "dvl"), SENSOR)
-        self.create_subscription(NavSatFix, "gps/fix", lambda m: self.buffer(m, "gps"), SENSOR)
-        self.create_subscription(Imu, "imu/data", self.on_imu, SENSOR)
-        self.create_subscription(JointState, "joint_states", self.on_tick, SENSOR)
 
-    def buffer(self, message: object, kind: str) -> None:
-        self.pending.append((stamp_ns(message.header.stamp), kind, message))
+    def on_robot(self, robot: RobotModel) -> None:
+        if self.filter is None:
+            self.reset_filters(robot)
 
-    def fuse_pending(self, now: int) -> None:
-        """Measurements up to `now`, in stamp order, then pressure, DVL, GPS within a stamp."""
-        rank = {"pressure": 0, "dvl": 1, "gps": 2}
-        ready = sorted((m for m in self.pending if m[0] <= now), key=lambda m: (m[0], rank[m[1]]))
-        self.pending = [m for m in self.pending if m[0] > now]
+    def reset_filters(self, robot: RobotModel) -> None:
+        config = self.filter_config(robot)
+        self.filter, self.local = NavigationFilter(config), NavigationFilter(config)
+
+    def on_restart(self) -> None:
+        super().on_restart()
+        self.samples.clear()
+        self.measurements.clear()
+        if self.robot is not None:
+            self.reset_filters(self.robot)
+
+    def fuse(self, until: int) -> None:
+        """The measurements stamped up to `until` [ns], in stamp order, then pressure, DVL, GPS."""
+        ready = sorted((m for m in self.measurements if m[0] <= until), key=lambda m: (m[0], MEASUREMENT_ORDER[m[1]]))
+        self.measurements = [m for m in self.measurements if m[0] > until]
         p = self.params
         for _, kind, message in ready:
             if kind == "pressure":
-                depth = (message.fluid_pressure - float(p["atmospheric_pressure"])) / (
-                    float(p["water_density"]) * float(p["gravity"])
-                )
-                self.filter.update_height(float(p["world_origin_depth"]) - depth)
+                depth = (message.fluid_pressure - p.atmospheric_pressure) / (p.water_density * p.gravity)
+                self.filter.update_height(p.world_origin_depth - depth)
             elif kind == "dvl":
-                v = message.twist.twist.linear
-                self.filter.update_dvl(np.array([v.x, v.y, v.z]))
-                self.local.update_dvl(np.array([v.x, v.y, v.z]))
+                velocity = vector_of(message.twist.twist.linear)
+                self.filter.update_dvl(velocity)
+                self.local.update_dvl(velocity)
             elif kind == "gps" and message.status.status >= NavSatStatus.STATUS_FIX:
                 east, north = geodetic_to_local(
-                    message.latitude, message.longitude, float(p["datum_latitude"]), float(p["datum_longitude"])
+                    message.latitude, message.longitude, p.datum_latitude, p.datum_longitude
                 )
                 self.filter.update_gps(east, north)
 
-    def on_imu(self, message: Imu) -> None:
-        now = stamp_ns(message.header.stamp)
-        a, w, q = message.linear_acceleration, message.angular_velocity, message.orientation
-        orientation = quaternion_to_matrix(np.array([q.x, q.y, q.z, q.w]))
-        if not self.initialised:
-            self.filter.initialise_attitude(orientation)
-            self.local.initialise_attitude(orientation)
-            self.initialised = True
+    def answer(self, tick: Tick) -> None:
+        samples = sorted((s for s in self.samples if s[0] <= tick.stamp), key=lambda s: s[0])
+        self.samples = [s for s in self.samples if s[0] > tick.stamp]
+        for stamp, message in samples:
+            orientation = rotation_of(message.orientation)
+            if self.filter.time is None and np.all(np.isfinite(orientation)):
+                self.filter.initialise_attitude(orientation)
+                self.local.initialise_attitude(orientation)
+            specific_force, rate = vector_of(message.linear_acceleration), vector_of(message.angular_velocity)
+            for f in (self.filter, self.local):
+                f.predict(stamp * 1e-9, specific_force, rate)
+            self.fuse(stamp)
+            self.filter.update_orientation(orientation)
+            self.local.update_orientation(orientation)
+        if self.filter.time is None:
+            return  # no IMU sample yet: nothing to estimate from
         for f in (self.filter, self.local):
-            f.predict(now * 1e-9, np.array([a.x, a.y, a.z]), np.array([w.x, w.y, w.z]))
-        self.fuse_pending(now)
-        self.filter.update_orientation(orientation)
-        self.local.update_orientation(orientation)
-        self.publish(now)
-
-    def on_tick(self, message: JointState) -> None:
-        now = stamp_ns(message.header.stamp)
-        if self.published is not None and now <= self.published or not self.initialised:
-            return
-        self.filter.predict(now * 1e-9)  # IMU dropout: hold the last sample
-        self.local.predict(now * 1e-9)
-        self.fuse_pending(now)
-        self.publish(now)
-
-    def publish(self, now: int) -> None:
-        self.odom_pub.publish(odometry(self.filter, now, "world"))
-        self.local_pub.publish(odometry(self.local, now, "odom"))
-        self.published = now
+            f.predict(tick.time)  # the rest of the way to the tick, with the last sample
+        self.fuse(tick.stamp)
+        for name, f in (("navigation/odom", self.filter), ("navigation/odom_local", self.local)):
+            if f.guard():
+                self.get_logger().error(
+                    f"{name}: the filter went non-finite at {tick.time:.2f} s and was set back to its last "
+                    f"finite state (reset {f.resets})"
+                )
+        self.odom_pub.publish(estimate(self.filter, tick.stamp, contract.WORLD))
+        self.local_pub.publish(estimate(self.local, tick.stamp, contract.ODOM))
 
 
-def odometry(f: NavigationFilter, now: int, frame: str) -> Odometry:
-    odom = Odometry()
-    odom.header.stamp, odom.header.frame_id, odom.child_frame_id = to_stamp(now), frame, "base_link"
-    pose, twist = odom.pose, odom.twist
-    pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (float(v) for v in f.position)
-    qx, qy, qz, qw = (float(v) for v in pin.Quaternion(f.rotation).coeffs())
-    pose.pose.orientation.x, pose.pose.orientation.y, pose.pose.orientation.z, pose.pose.orientation.w = qx, qy, qz, qw
-    body = f.rotation.T @ f.velocity
-    twist.twist.linear.x, twist.twist.linear.y, twist.twist.linear.z = (float(v) for v in body)
-    twist.twist.angular.x, twist.twist.angular.y, twist.twist.angular.z = (float(v) for v in f.angular_velocity)
+def estimate(f: NavigationFilter, now: int, frame: str) -> Odometry:
+    """A filter's estimate: pose in `frame`, twist in base_link, with their covariances."""
+    message = odometry(
+        now,
+        frame,
+        contract.BASE_LINK,
+        f.position,
+        matrix_to_quaternion(f.rotation),
+        f.rotation.T @ f.velocity,
+        f.angular_velocity,
+    )
     covariance = np.zeros((6, 6))
     covariance[:3, :3] = f.covariance[0:3, 0:3]
     covariance[3:, 3:] = f.covariance[6:9, 6:9]
-    pose.covariance = [float(v) for v in covariance.ravel()]
+    message.pose.covariance = [float(v) for v in covariance.ravel()]
     velocity = np.zeros((6, 6))
     velocity[:3, :3] = f.rotation.T @ f.covariance[3:6, 3:6] @ f.rotation
     velocity[3:, 3:] = f.covariance[12:15, 12:15] + np.eye(3) * f.config.gyro_noise**2
-    twist.covariance = [float(v) for v in velocity.ravel()]
-    return odom
+    message.twist.covariance = [float(v) for v in velocity.ravel()]
+    return message
 
 
 def main(args: list[str] | None = None) -> None:
-    run_node(Navigation, args)
+    run_node(Navigation, args, "navigation")

@@ -1,4 +1,4 @@
-# The physical model of the I-AUV (ROS 2 parameter file of the simulator node).
+# The physical model of the I-AUV (ROS 2 parameter file of the simulator node; schema iauv_sim.config).
 #
 # Values from the paper (Ridolfi et al. 2015) cite their table; every other value carries its source or
 # derivation. Frames: base_link is FLU at the vehicle's centre of gravity; lengths in m, masses in kg,
@@ -77,6 +77,9 @@
         # Joint position limits [rad]: +-175 deg for the pitch joints (2, 4, 6) and the shoulder roll, +-270 deg
         # for the link rolls 3, 5, 7 (wrist rolls usually turn further).
         position_limit: [3.05, 3.05, 4.71, 3.05, 4.71, 3.05, 4.71]
+        # Joint speed limits [rad/s] (URDF <limit velocity>): 2 rad/s, a 160:1 harmonic drive at its motor's
+        # 3000 rpm. The arm controller keeps its references below its own max_joint_speed (1.5 rad/s).
+        velocity_limit: [2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0]
         # Torque saturation [N m]: 2.5x the static torque of the stretched arm in water at that joint
         # (shoulder 20.6, elbow 13.4, wrist 9.7 N m), rolls sized alike; comparable to electric
         # underwater arms such as the ECA ARM 7E (30-50 N m joints).
@@ -118,6 +121,7 @@
         # [joint_1, joint_2], symmetric [rad]: the distal joint flexes to 120 deg so that the tip can approach a
         # cylinder of the hand's radius along its inward normal (theta_9 = -1.82 rad at the paper's object).
         position_limit: [1.5707963267948966, 2.0943951023931953]
+        velocity_limit: 6.0       # [rad/s] (URDF <limit velocity>): a 256:1 gearhead at 15000 rpm
         # Tip force 20 N at the full finger length 0.1 m.
         effort_limit: 2.0
         effort_rate_limit: 20.0   # full torque in 0.1 s

@@ -1,18 +1,34 @@
 # The simulator's scenario: stepping, the paper's task (section "Task description"), physics options,
-# sensors (section "I-AUV model"). ROS 2 parameter file of the simulator node.
+# sensors (section "I-AUV model"). ROS 2 parameter file of the simulator node; schema iauv_sim.config.
 /**:
   ros__parameters:
     seed: 1                       # seed of the one random generator behind every noise
     stepping: lockstep            # lockstep | realtime (docs/interfaces.md, "Stepping")
-    control_period: 0.01          # [s] one lockstep tick; the controllers' period
+    control_period: 0.01          # [s] one tick (joint_states); the controllers' period
+    # Before tick 0 (docs/interfaces.md, "Start-up"): handshake waits for stack/ready; peers is contract
+    # v1's start (a publisher on every lockstep topic, then startup_settle); auto is the handshake when
+    # some node publishes stack/ready, else the peers start with a warning.
+    startup: auto
     lockstep_commands: [thrusters/command, arm/command, gripper/command]
-    lockstep_timeout: 1.0         # [s, wall] then the tick is counted missed and the last command held
-    lockstep_wait_for_peers: true # before the first tick, wait for a publisher on every lockstep topic
-    startup_settle: 0.5           # [s, wall] extra wait after the peers appeared, for DDS matching
+    lockstep_timeout: 1.0         # [s, wall] a lockstep tick waits this long for a topic; then the topic is
+                                  # silent and later ticks stop waiting for it until it answers again
+    command_timeout: 0.5          # [s] a topic silent this long puts its actuators in the safe state: zero
+                                  # thrust; arm and fingers holding where they are (docs/interfaces.md)
+    # The safe state of an actuator whose controller is silent (command_timeout): thrusters at zero, and the
+    # joints held where they were when it began by a PD, as a drive's position hold does. At 200 N m/rad and
+    # 10 N m s/rad a wrist joint (0.13 kg m^2 with its rotor) is critically damped and the shoulder sags
+    # under the stretched arm's 20 N m by 0.1 rad; the fingers' gains alike for their 6.5e-4 kg m^2.
+    safe_state:
+      arm_stiffness: 200.0        # [N m/rad]
+      arm_damping: 10.0           # [N m s/rad]
+      finger_stiffness: 1.0       # [N m/rad]
+      finger_damping: 0.02        # [N m s/rad]
+    lockstep_wait_for_peers: true # peers start: wait for a publisher on every lockstep topic
+    startup_settle: 0.5           # [s, wall] peers start: extra wait after the peers appeared (DDS matching)
     realtime_factor: 1.0          # realtime stepping: simulated seconds per wall second
     markers_rate: 10.0            # [Hz] visualization_msgs/MarkerArray of the scene
     diagnostics_rate: 1.0         # [Hz, wall]
-    ground_truth_rate: 100.0      # [Hz]
+    ground_truth_rate: 100.0      # [Hz] ground_truth/* and the truth on /tf (the robot's frames, the object)
 
     physics:
       # Table 7's reference is ode5 at 1e-4 s; missions use ode5 at 5e-4 s, which test_fast_scheme.py
@@ -44,8 +60,17 @@
       current: [0.0, 0.0, 0.0]          # ocean current in world [m/s]
       current_amplitude: [0.0, 0.0, 0.0]
       current_period: 0.0               # [s], 0 for a constant current
+      # The simulated robot against the one on robot_description (what the stack believes): for
+      # experiments on a robot that is not its model (docs/results.md). 1 is the model itself.
+      model_error:
+        mass: 1.0                       # every mass and inertia (volumes, hence buoyancy, unchanged)
+        damping: 1.0                    # every linear and quadratic damping coefficient
+        added_mass: 1.0                 # every added mass
 
     sensors:
+      # Every sensor message but joint_states is stamped this long before its tick, as a world whose
+      # sensors keep their own clock would stamp them (the stack uses the newest sample at or before a tick).
+      stamp_offset: 0.0                 # [s]
       gps:                              # Adafruit GPS module (paper): 10 Hz, sigma 1.2 m
         rate: 10.0
         horizontal_sigma: 1.2           # [m] per horizontal axis
@@ -75,8 +100,6 @@
         # by default as in the paper (minimum 0).
         minimum_altitude: 0.0
         maximum_altitude: 80.0
-      joint_states:
-        rate: 100.0
       wrench:
         rate: 100.0
       camera:                           # pinhole on the palm (eye-in-hand)

@@ -1,84 +1,83 @@
-"""Conversions between the model's numpy outputs and ROS messages of the contract."""
+"""The simulator's messages of the contract, built from the models' numpy outputs (docs/interfaces.md)."""
 
 from __future__ import annotations
 
 import numpy as np
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
+from iauv_common.ros.conversions import set_quaternion, set_xyz, to_stamp
 from numpy.typing import NDArray
-from sensor_msgs.msg import CameraInfo, Image, JointState
+from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix, NavSatStatus
 
 from iauv_msgs.msg import Contact as ContactMsg
 from iauv_msgs.msg import ContactArray
-from iauv_sim.physics.model import Contact, RigidBodyState
+from iauv_sim.physics.model import Contact
+from iauv_sim.sensors.measurements import GpsFix, ImuSample
 
 Array = NDArray[np.float64]
 
 
-def stamp(nanoseconds: int) -> Time:
-    return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+def diagonal_covariance(sigma: float, size: int = 3) -> list[float]:
+    """Row-major covariance of independent axes of one sigma."""
+    return [float(v) for v in np.diag([sigma**2] * size).ravel()]
 
 
-def point(values: Array) -> Point:
-    return Point(x=float(values[0]), y=float(values[1]), z=float(values[2]))
+def imu(time_ns: int, frame: str, sample: ImuSample, covariances: tuple[list[float], list[float], list[float]]) -> Imu:
+    """sensor_msgs/Imu: orientation, mean rate and mean specific force over the sample period (REP-145);
+    covariances of orientation, rate and acceleration."""
+    message = Imu()
+    message.header.stamp, message.header.frame_id = to_stamp(time_ns), frame
+    set_quaternion(message.orientation, sample.orientation)
+    set_xyz(message.angular_velocity, sample.angular_velocity)
+    set_xyz(message.linear_acceleration, sample.linear_acceleration)
+    (
+        message.orientation_covariance,
+        message.angular_velocity_covariance,
+        message.linear_acceleration_covariance,
+    ) = covariances
+    return message
 
 
-def vector(values: Array) -> Vector3:
-    return Vector3(x=float(values[0]), y=float(values[1]), z=float(values[2]))
+def pressure(time_ns: int, frame: str, pascal: float, variance: float) -> FluidPressure:
+    message = FluidPressure(fluid_pressure=pascal, variance=variance)
+    message.header.stamp, message.header.frame_id = to_stamp(time_ns), frame
+    return message
 
 
-def quaternion(values: Array) -> Quaternion:
-    return Quaternion(x=float(values[0]), y=float(values[1]), z=float(values[2]), w=float(values[3]))
+def dvl(time_ns: int, frame: str, velocity: Array, sigma: float) -> TwistWithCovarianceStamped:
+    """Velocity over ground in the DVL frame; the angular part is not measured (covariance -1 on its
+    diagonal, as REP-145 marks an unknown block)."""
+    message = TwistWithCovarianceStamped()
+    message.header.stamp, message.header.frame_id = to_stamp(time_ns), frame
+    set_xyz(message.twist.twist.linear, velocity)
+    covariance = np.zeros((6, 6))
+    covariance[:3, :3] = np.eye(3) * sigma**2
+    covariance[3:, 3:] = -np.eye(3)
+    message.twist.covariance = [float(v) for v in covariance.ravel()]
+    return message
 
 
-def pose(position: Array, orientation: Array) -> Pose:
-    return Pose(position=point(position), orientation=quaternion(orientation))
+def gps(time_ns: int, frame: str, fix: GpsFix) -> NavSatFix:
+    message = NavSatFix()
+    message.header.stamp, message.header.frame_id = to_stamp(time_ns), frame
+    message.status.service = NavSatStatus.SERVICE_GPS
+    if fix.has_fix:
+        message.status.status = NavSatStatus.STATUS_FIX
+        message.latitude, message.longitude, message.altitude = fix.latitude, fix.longitude, fix.altitude
+        message.position_covariance = [float(v) for v in fix.covariance.ravel()]
+        message.position_covariance_type = NavSatFix.COVARIANCE_TYPE_DIAGONAL_KNOWN
+    else:
+        message.status.status = NavSatStatus.STATUS_NO_FIX
+        message.latitude = message.longitude = message.altitude = float("nan")
+        message.position_covariance_type = NavSatFix.COVARIANCE_TYPE_UNKNOWN
+    return message
 
 
-def set_xyz(target: Point | Vector3, values: Array) -> None:
-    """Fill a Point or Vector3 in place (cheaper than building a message each tick)."""
-    target.x, target.y, target.z = float(values[0]), float(values[1]), float(values[2])
-
-
-def set_pose(target: Pose, position: Array, orientation: Array) -> None:
-    set_xyz(target.position, position)
-    q = target.orientation
-    q.x, q.y, q.z, q.w = float(orientation[0]), float(orientation[1]), float(orientation[2]), float(orientation[3])
-
-
-def quaternion_to_matrix(q: Array) -> Array:
-    x, y, z, w = q
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def odometry(
-    time_ns: int,
-    frame: str,
-    child: str,
-    state: RigidBodyState,
-    twist_in_world: bool = False,
-    message: Odometry | None = None,
-) -> Odometry:
-    """Pose in `frame`; twist in the child (body) frame, or in `frame` when twist_in_world. Fills
-    `message` in place when given."""
-    message = message or Odometry()
-    message.header.stamp = stamp(time_ns)
-    message.header.frame_id = frame
-    message.child_frame_id = child
-    set_pose(message.pose.pose, state.position, state.orientation)
-    linear, angular = state.linear_velocity, state.angular_velocity
-    if twist_in_world:
-        rotation = quaternion_to_matrix(state.orientation)
-        linear, angular = rotation @ linear, rotation @ angular
-    set_xyz(message.twist.twist.linear, linear)
-    set_xyz(message.twist.twist.angular, angular)
+def wrench(time_ns: int, frame: str, values: Array) -> WrenchStamped:
+    """A fingertip's contact wrench [f, tau] in its own frame."""
+    message = WrenchStamped()
+    message.header.stamp, message.header.frame_id = to_stamp(time_ns), frame
+    set_xyz(message.wrench.force, values[:3])
+    set_xyz(message.wrench.torque, values[3:])
     return message
 
 
@@ -97,7 +96,7 @@ def contact_array(
 ) -> ContactArray:
     """Every active contact; fills `message` in place when given, reusing its Contact entries."""
     message = message or ContactArray()
-    message.header.stamp = stamp(time_ns)
+    message.header.stamp = to_stamp(time_ns)
     message.header.frame_id = frame
     pool = list(message.contacts)
     while len(pool) < len(contacts):
@@ -118,7 +117,7 @@ def contact_array(
 
 def joint_state(time_ns: int, names: list[str], positions: Array, velocities: Array, efforts: Array) -> JointState:
     message = JointState()
-    message.header.stamp = stamp(time_ns)
+    message.header.stamp = to_stamp(time_ns)
     message.name = list(names)
     message.position = [float(v) for v in positions]
     message.velocity = [float(v) for v in velocities]
@@ -128,7 +127,7 @@ def joint_state(time_ns: int, names: list[str], positions: Array, velocities: Ar
 
 def image(time_ns: int, frame: str, pixels: NDArray[np.uint8]) -> Image:
     message = Image()
-    message.header.stamp = stamp(time_ns)
+    message.header.stamp = to_stamp(time_ns)
     message.header.frame_id = frame
     message.height, message.width = int(pixels.shape[0]), int(pixels.shape[1])
     message.encoding = "rgb8"
@@ -141,7 +140,7 @@ def image(time_ns: int, frame: str, pixels: NDArray[np.uint8]) -> Image:
 def camera_info(time_ns: int, frame: str, width: int, height: int, intrinsics: Array) -> CameraInfo:
     """Ideal pinhole: k and p filled, no distortion (plumb_bob with d = 0)."""
     message = CameraInfo()
-    message.header.stamp = stamp(time_ns)
+    message.header.stamp = to_stamp(time_ns)
     message.header.frame_id = frame
     message.width, message.height = width, height
     message.distortion_model = "plumb_bob"

@@ -1,22 +1,23 @@
 """The scenario of a simulation: initial state of vehicle, arm and object, environment, and solver.
 
-Pure: reads the nested `physics` and `scenario` parameters (config/scenario.yaml) and the robot
-parameters; no rclpy.
+Pure: turns the validated `physics` and `scenario` parameters (config/scenario.yaml) and the object
+into the model's options and initial state; no rclpy.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+from iauv_common.object_model import ObjectModel
 from numpy.typing import NDArray
 
-from iauv_sim.physics.model import IAUVModel, ObjectDescription, PhysicsOptions, RigidBodyState
+from iauv_sim.config import Physics
+from iauv_sim.config import Scenario as ScenarioConfig
+from iauv_sim.physics.model import IAUVModel, PhysicsOptions, RigidBodyState
 
 Array = NDArray[np.float64]
-SCHEMES = ("dormand_prince5", "rk4", "heun2", "euler")
 
 
 @dataclass(frozen=True)
@@ -41,56 +42,33 @@ class Scenario:
         return self.initial_depth - z
 
 
-def _vector(value: Any, size: int, name: str) -> Array:
-    array = np.asarray(value, dtype=float)
-    if array.shape != (size,) or not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} must be {size} finite numbers, got {value!r}")
-    return array
-
-
-def parse_scenario(scenario: dict[str, Any], physics: dict[str, Any], obj: ObjectDescription) -> Scenario:
-    """Check the `scenario` and `physics` parameters and build the Scenario.
-
-    The object stands upright on the floor; the floor is where the object's base rests.
-    """
-    scheme = str(physics["scheme"])
-    if scheme not in SCHEMES:
-        raise ValueError(f"physics.scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
-    step = float(physics["step"])
-    if not 0.0 < step <= 0.01:
-        raise ValueError(f"physics.step must be in (0, 0.01] s, got {step}")
-    initial_depth = float(scenario["initial_depth"])
-    if not initial_depth > 0.0:
-        raise ValueError("scenario.initial_depth must be positive (the vehicle starts under water)")
-    object_depth = float(scenario["object_depth"])
-    xy = _vector(scenario["object_position"], 2, "scenario.object_position")
-    centre = np.array([xy[0], xy[1], -object_depth])
-    floor_z = centre[2] - 0.5 * obj.length
+def build_scenario(scenario: ScenarioConfig, physics: Physics, obj: ObjectModel) -> Scenario:
+    """The Scenario of the parameters: the object stands upright on the floor, and the floor is where
+    the object's base rests."""
+    centre = np.array([scenario.object_position[0], scenario.object_position[1], -scenario.object_depth])
+    floor_z = float(centre[2] - 0.5 * obj.length)
     if not floor_z < 0.0:
         raise ValueError("scenario.object_depth must put the sea floor below the vehicle's initial CG")
-    period = float(scenario["current_period"])
-    if period < 0.0:
-        raise ValueError("scenario.current_period must be >= 0")
     options = PhysicsOptions(
         floor_z=floor_z,
-        current=tuple(_vector(scenario["current"], 3, "scenario.current")),
-        current_amplitude=tuple(_vector(scenario["current_amplitude"], 3, "scenario.current_amplitude")),
-        current_period=period,
-        gravity=bool(physics["gravity"]),
-        buoyancy=bool(physics["buoyancy"]),
-        hydrodynamics=bool(physics["hydrodynamics"]),
-        added_mass=bool(physics["added_mass"]),
-        contacts=bool(physics["contacts"]),
+        current=tuple(scenario.current),
+        current_amplitude=tuple(scenario.current_amplitude),
+        current_period=scenario.current_period,
+        gravity=physics.gravity,
+        buoyancy=physics.buoyancy,
+        hydrodynamics=physics.hydrodynamics,
+        added_mass=physics.added_mass,
+        contacts=physics.contacts,
         object_enabled=True,
-        scheme=scheme,
-        step=step,
+        scheme=physics.scheme,
+        step=physics.step,
     )
     return Scenario(
-        initial_depth=initial_depth,
-        arm_rest=_vector(scenario["arm_rest"], 7, "scenario.arm_rest"),
-        fingers_rest=_vector(scenario["fingers_rest"], 6, "scenario.fingers_rest"),
+        initial_depth=scenario.initial_depth,
+        arm_rest=np.asarray(scenario.arm_rest, dtype=float),
+        fingers_rest=np.asarray(scenario.fingers_rest, dtype=float),
         object_position=centre,
-        object_yaw=float(scenario["object_yaw"]),
+        object_yaw=scenario.object_yaw,
         floor_z=floor_z,
         physics=options,
     )

@@ -3,41 +3,23 @@ forces), so that a recorded bag shows the scene in Foxglove or RViz, in the `wor
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Point
+from iauv_common import contract
+from iauv_common.contract import FINGERS
+from iauv_common.geometry import matrix_to_quaternion
+from iauv_common.ros.conversions import point, set_pose, to_stamp
 from numpy.typing import NDArray
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from iauv_sim.description.urdf_builder import FINGERS
-from iauv_sim.physics.model import IAUVModel
-from iauv_sim.ros_messages import point, set_pose, stamp
+from iauv_sim.physics.model import Contact, IAUVModel
 
 Array = NDArray[np.float64]
 FORCE_SCALE = 0.01  # [m/N] length of a contact force arrow
 X_TO_Z = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
-
-
-def _quaternion_of(rotation: Array) -> Array:
-    """(x, y, z, w) of a rotation matrix (Shepperd's method)."""
-    m = rotation
-    trace = m[0, 0] + m[1, 1] + m[2, 2]
-    if trace > 0.0:
-        s = 2.0 * math.sqrt(trace + 1.0)
-        return np.array([(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s])
-    i = int(np.argmax(np.diag(m)))
-    j, k = (i + 1) % 3, (i + 2) % 3
-    s = 2.0 * math.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
-    q = np.zeros(4)
-    q[i] = 0.25 * s
-    q[j] = (m[j, i] + m[i, j]) / s
-    q[k] = (m[k, i] + m[i, k]) / s
-    q[3] = (m[k, j] - m[j, k]) / s
-    return q
 
 
 def _colour(r: float, g: float, b: float, a: float = 1.0) -> ColorRGBA:
@@ -51,26 +33,26 @@ class SceneMarkers:
         self.model = model
         self.floor_z = floor_z
         robot = model.robot
-        arm, gripper = robot["arm"], robot["gripper"]
-        self.vehicle_size = (robot["vehicle"]["length"], robot["vehicle"]["breadth"], robot["vehicle"]["height"])
+        arm, gripper, vehicle = robot.arm, robot.gripper, robot.vehicle
+        self.vehicle_size = (vehicle.length, vehicle.breadth, vehicle.height)
         self.links = []
         for k in range(1, 8):
-            span = abs(float(arm["dh_d"][k - 1]))
+            span = abs(arm.dh_d[k - 1])
             if k in (3, 5):
-                radius, length = float(arm["link_radius"]), span
+                radius, length = arm.link_radius, span
             elif k == 7:
-                radius, length = float(arm["tube_outer_radius"]), span
+                radius, length = arm.tube_outer_radius, span
             else:
-                radius, length = float(arm["housing_radius"]), float(arm["housing_length"])
-            self.links.append((f"arm_link_{k}", radius, length, 0.5 * float(arm["dh_d"][k - 1])))
-        self.hand = (float(gripper["hand_radius"]), float(gripper["hand_length"]))
-        self.phalanx = (float(gripper["phalanx_radius"]), float(gripper["phalanx_length"]))
-        self.tip_radius = float(gripper["fingertip_radius"])
+                radius, length = arm.housing_radius, arm.housing_length
+            self.links.append((f"arm_link_{k}", radius, length, 0.5 * arm.dh_d[k - 1]))
+        self.hand = (gripper.hand_radius, gripper.hand_length)
+        self.phalanx = (gripper.phalanx_radius, gripper.phalanx_length)
+        self.tip_radius = gripper.fingertip_radius
         self._build()
 
     def _marker(self, namespace: str, identifier: int, kind: int, colour: ColorRGBA) -> Marker:
         marker = Marker()
-        marker.header.frame_id = "world"
+        marker.header.frame_id = contract.WORLD
         marker.ns = namespace
         marker.id = identifier
         marker.type = kind
@@ -92,11 +74,11 @@ class SceneMarkers:
         vehicle = self._marker("vehicle", 0, Marker.CUBE, _colour(0.95, 0.75, 0.1, 0.9))
         vehicle.scale.x, vehicle.scale.y, vehicle.scale.z = self.vehicle_size
         # (marker, frame, axis of the cylinder in the frame, offset along it)
-        self.moving: list[tuple[Marker, str, int, float]] = [(vehicle, "base_link", 2, 0.0)]
+        self.moving: list[tuple[Marker, str, int, float]] = [(vehicle, contract.BASE_LINK, 2, 0.0)]
         for k, (link, radius, length, offset) in enumerate(self.links):
             self.moving.append((self._cylinder("arm", k, radius, length, steel), link, 2, offset))
         radius, length = self.hand
-        self.moving.append((self._cylinder("hand", 0, radius, length, steel), "hand", 2, 0.5 * length))
+        self.moving.append((self._cylinder("hand", 0, radius, length, steel), contract.HAND, 2, 0.5 * length))
         radius, length = self.phalanx
         for f, finger in enumerate(FINGERS):
             for p in (1, 2):
@@ -110,31 +92,31 @@ class SceneMarkers:
                 )
             tip = self._marker("fingertips", f, Marker.SPHERE, dark)
             tip.scale.x = tip.scale.y = tip.scale.z = 2.0 * self.tip_radius
-            self.moving.append((tip, f"{finger}_distal", 2, 0.0))
+            self.moving.append((tip, contract.distal_frame(finger), 2, 0.0))
         obj = self._cylinder("object", 0, self.model.object.radius, self.model.object.length, _colour(0.55, 0.55, 0.6))
-        self.moving.append((obj, "object", 2, 0.0))
+        self.moving.append((obj, contract.OBJECT, 2, 0.0))
         self.floor = self._marker("floor", 0, Marker.CUBE, _colour(0.73, 0.66, 0.47))
         self.floor.scale.x, self.floor.scale.y, self.floor.scale.z = 20.0, 20.0, 0.01
         self.arrows = self._marker("contact_forces", 0, Marker.LINE_LIST, _colour(1.0, 0.1, 0.1))
         self.arrows.scale.x = 0.003
         self.array = MarkerArray(markers=[m for m, *_ in self.moving] + [self.floor, self.arrows])
+        self.frames = [frame for _, frame, _, _ in self.moving]
 
-    def build(self, time_ns: int) -> MarkerArray:
-        """The scene at the model's current state."""
-        model = self.model
-        now = stamp(time_ns)
-        for marker, frame, axis, offset in self.moving:
-            placement = model.frame_placement(frame)
+    def build(self, time_ns: int, contacts: list[Contact]) -> MarkerArray:
+        """The scene at the model's current state, with these contacts' forces."""
+        now = to_stamp(time_ns)
+        placements = self.model.core.frame_placements(self.frames)
+        for (marker, _, axis, offset), placement in zip(self.moving, placements, strict=True):
             rotation = placement[:3, :3]
             if axis == 0:  # the marker's cylinder lies along its z: turn z onto the frame's x
                 rotation = rotation @ X_TO_Z
-            set_pose(marker.pose, placement[:3, 3] + offset * placement[:3, axis], _quaternion_of(rotation))
+            set_pose(marker.pose, placement[:3, 3] + offset * placement[:3, axis], matrix_to_quaternion(rotation))
             marker.header.stamp = now
-        base = model.frame_placement("base_link")
+        base = placements[0]
         set_pose(self.floor.pose, np.array([base[0, 3], base[1, 3], self.floor_z - 0.005]), IDENTITY)
         self.floor.header.stamp = now
         points = []
-        for contact in model.contacts():
+        for contact in contacts:
             start = np.asarray(contact.point_b)
             points += [point(start), point(start + FORCE_SCALE * np.asarray(contact.force))]
         self.arrows.points = points or [Point(), Point()]

@@ -1,387 +1,437 @@
 """The simulator node: the simulator side of the simulator <-> stack contract (docs/interfaces.md).
 
-Thin: parameters, topics, conversions and timing; the physics is iauv_sim.physics, the sensors
-iauv_sim.sensors, the protocol iauv_sim.lockstep and the command checks iauv_sim.commands.
+Thin: parameters, topics, conversions and timing. The physics is iauv_sim.physics, the sensors
+iauv_sim.sensors, which command answers which tick iauv_sim.command_gate, the command checks
+iauv_sim.commands, the messages iauv_sim.ros_messages.
+
+Each tick k (sim time k * control_period) publishes /clock, the controller-facing sensors due at the
+tick (IMU, pressure, DVL, GPS, fingertip wrenches) and then joint_states, the tick itself; everything
+else (the camera's image and info, ground truth, /tf, scene markers, diagnostics) follows, off the
+path that closes the loop. Lockstep then waits for the tick's commands; realtime sleeps until the
+wall instant of the next tick. Then the commands are applied and the physics steps one tick.
 """
 
 from __future__ import annotations
 
-import contextlib
 import threading
 import time
-from collections import Counter
 
 import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
+from iauv_common import contract
+from iauv_common.contract import ARM_JOINTS, CONTRACT_VERSION, FINGER_JOINTS, FINGERS
+from iauv_common.parameter_files import package_defaults
+from iauv_common.ros.conversions import odometry, stamp_of, to_stamp
+from iauv_common.ros.parameters import node_config
+from iauv_common.ros.qos import LATCHED, RELIABLE, SENSOR
+from iauv_common.ros.spinning import report_configuration_error, spin_in_background
+from iauv_common.validation import ConfigurationError
 from nav_msgs.msg import Odometry
-from rclpy._rclpy_pybind11 import RCLError
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import (
-    DurabilityPolicy,
-    HistoryPolicy,
-    QoSProfile,
-    ReliabilityPolicy,
-    qos_profile_sensor_data,
-)
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix, NavSatStatus
+from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
 from visualization_msgs.msg import MarkerArray
 
-from iauv_msgs.msg import ContactArray
+from iauv_msgs.msg import ContactArray, Readiness, SimulatorInfo, ThrusterCommand
 from iauv_sim import ros_messages as msgs
+from iauv_sim.command_gate import ARM, GRIPPER, THRUSTERS, CommandGate
 from iauv_sim.commands import Fault, validate_efforts, validate_thrust
-from iauv_sim.description.urdf_builder import ARM_JOINTS, FINGER_JOINTS, FINGERS
-from iauv_sim.lockstep import LockstepGate
-from iauv_sim.node_parameters import declare_tree
-from iauv_sim.parameters import load_config
-from iauv_sim.physics.model import IAUVModel, object_description
-from iauv_sim.scenario import parse_scenario, place_initial_state
+from iauv_sim.config import SimulatorParameters, rate_parameters
+from iauv_sim.physics.model import Evaluation, IAUVModel
+from iauv_sim.ros_messages import diagonal_covariance
+from iauv_sim.scenario import build_scenario, place_initial_state
 from iauv_sim.scene_markers import SceneMarkers
-from iauv_sim.sensors.camera import CameraRenderer, MarkerLayout, Scene, parse_camera_config
+from iauv_sim.sensors.camera import CameraRenderer, Scene, intrinsics
 from iauv_sim.sensors.measurements import Imu as ImuModel
-from iauv_sim.sensors.measurements import (
-    ImuKinematics,
-    absolute_pressure,
-    dvl_velocity,
-    gps_fix,
-    parse_sensor_configs,
-    strapdown_means,
-)
+from iauv_sim.sensors.measurements import ImuKinematics, absolute_pressure, dvl_velocity, gps_fix, strapdown_means
 from iauv_sim.sensors.schedule import RateSchedule
 
-COMMAND_TOPICS = ("thrusters/command", "arm/command", "gripper/command")
-# joint_states is the lockstep tick marker: reliable so that a lost sample cannot stall a tick (a
-# reliable publisher also serves best-effort subscribers). Ground truth is reliable so that bags hold
-# every sample. Commands are reliable, depth 10 (the controllers' default).
-RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+ACTUATOR_OF_TOPIC = {contract.THRUST_COMMAND: THRUSTERS, contract.ARM_COMMAND: ARM, contract.GRIPPER_COMMAND: GRIPPER}
+
+
+def defaults() -> dict:
+    """The simulator's parameter files: scenario.yaml, iauv.yaml (robot.*), iauv_common's object.yaml (object.*)."""
+    return (
+        package_defaults("iauv_sim", "scenario")
+        | package_defaults("iauv_sim", "iauv")
+        | package_defaults("iauv_common", "object")
+    )
 
 
 class Simulator(Node):
     """The I-AUV, the object and the sea floor, with the paper's sensors, stepped in lockstep or real time."""
 
     def __init__(self, **node_options: object) -> None:
-        super().__init__("simulator", namespace="iauv", **node_options)
-        settings = declare_tree(self, load_config("scenario"))
-        robot = declare_tree(self, load_config("iauv"))["robot"]
-        obj_tree = declare_tree(self, load_config("object"))["object"]
-        self.settings = settings
-        self.stepping = str(settings["stepping"])
-        if self.stepping not in ("lockstep", "realtime"):
-            raise ValueError(f"stepping must be lockstep or realtime, got {self.stepping!r}")
-        self.period = float(settings["control_period"])
-        if not 0.0 < self.period <= 0.1:
-            raise ValueError("control_period must be in (0, 0.1] s")
-        self.object = object_description(obj_tree)
-        self.scenario = parse_scenario(settings["scenario"], settings["physics"], self.object)
-        self.model = IAUVModel(robot, self.object, self.scenario.physics)
-        self.model.steps_for(self.period)  # the control period must be a whole number of steps
+        super().__init__("simulator", **node_options)
+        self.config = c = node_config(self, SimulatorParameters, defaults())
+        if c.object.shape != "cylinder":
+            raise ConfigurationError(["object.shape: the simulator's contact model handles cylinders only"])
+        self.period_ns = c.period_ns
+        self.scenario = build_scenario(c.scenario, c.physics, c.object)
+        self.model = IAUVModel(c.robot, c.object, self.scenario.physics, model_error=c.scenario.model_error)
+        self.model.steps_for(c.control_period)  # the control period must be a whole number of steps
         place_initial_state(self.model, self.scenario)
-        self.rng = np.random.default_rng(int(settings["seed"]))
-        sensors = settings["sensors"]
-        self.gps_config, self.pressure_config, imu_config, self.dvl_config = parse_sensor_configs(sensors)
-        self.imu = ImuModel(imu_config)
+        self.rng = np.random.default_rng(c.seed)
+        sensors = c.sensors
+        self.stamp_offset_ns = round(sensors.stamp_offset * 1e9)
+        self.imu = ImuModel(sensors.imu)
         self.imu_previous: ImuKinematics | None = None
         self.imu_covariances = tuple(
-            [float(v) for v in np.diag([sigma**2] * 3).ravel()]
-            for sigma in (imu_config.orientation_sigma, imu_config.gyro_sigma, imu_config.accel_sigma)
+            diagonal_covariance(sigma)
+            for sigma in (sensors.imu.orientation_sigma, sensors.imu.gyro_sigma, sensors.imu.accel_sigma)
         )
-        self.gt_odom, self.gt_object, self.gt_contacts = Odometry(), Odometry(), ContactArray()
-        self.camera_config = parse_camera_config(sensors["camera"])
-        self.renderer = CameraRenderer(
-            self.camera_config,
-            MarkerLayout(
-                self.object.marker_positions,
-                self.object.marker_normals,
-                self.object.marker_hues,
-                self.object.marker_radius,
-            ),
-        )
-        self.schedules = {
-            name: RateSchedule(float(sensors[name]["rate"]), self.period)
-            for name in ("gps", "pressure", "imu", "dvl", "joint_states", "wrench", "camera")
-        }
-        self.schedules["ground_truth"] = RateSchedule(float(settings["ground_truth_rate"]), self.period)
-        self.schedules["markers"] = RateSchedule(float(settings["markers_rate"]), self.period)
+        self.renderer = CameraRenderer(sensors.camera, c.object.markers)
+        self.intrinsics = intrinsics(sensors.camera)
+        names = {"sensors.gps.rate": "gps", "sensors.pressure.rate": "pressure", "sensors.imu.rate": "imu"}
+        names |= {"sensors.dvl.rate": "dvl", "sensors.wrench.rate": "wrench", "sensors.camera.rate": "camera"}
+        names |= {"markers_rate": "markers", "ground_truth_rate": "ground_truth"}
+        self.schedules = {names[k]: RateSchedule(rate, self.period_ns) for k, rate in rate_parameters(c).items()}
         self.scene_markers = SceneMarkers(self.model, self.scenario.floor_z)
-        self.gravity = float(robot["gravity"]) if self.scenario.physics.gravity else 0.0
-        self.hydrostatic_gravity = float(robot["gravity"])
-        self.rho = float(robot["water_density"])
-        self.dvl_offset = np.asarray(robot["sensors"]["dvl_position"], dtype=float)
-
-        lockstep_topics = [str(t) for t in settings["lockstep_commands"]]
-        unknown = [t for t in lockstep_topics if t not in COMMAND_TOPICS]
-        if unknown:
-            raise ValueError(f"lockstep_commands: unknown topics {unknown}; the command topics are {COMMAND_TOPICS}")
-        self.gate = LockstepGate(lockstep_topics, float(settings["lockstep_timeout"]))
-
-        self.commands_lock = threading.Lock()
-        self.thrust = np.zeros(self.model.core.num_thrusters)
-        self.arm_effort = np.zeros(len(ARM_JOINTS))
-        self.gripper_effort = np.zeros(len(FINGER_JOINTS))
-        self.rejected: Counter[tuple[str, Fault]] = Counter()
-
-        self.clock_pub = self.create_publisher(Clock, "/clock", RELIABLE)
-        self.gps_pub = self.create_publisher(NavSatFix, "gps/fix", qos_profile_sensor_data)
-        self.pressure_pub = self.create_publisher(FluidPressure, "pressure", qos_profile_sensor_data)
-        self.imu_pub = self.create_publisher(Imu, "imu/data", qos_profile_sensor_data)
-        self.dvl_pub = self.create_publisher(TwistWithCovarianceStamped, "dvl/twist", qos_profile_sensor_data)
-        self.image_pub = self.create_publisher(Image, "camera/image_raw", qos_profile_sensor_data)
-        self.info_pub = self.create_publisher(CameraInfo, "camera/camera_info", qos_profile_sensor_data)
-        self.joint_pub = self.create_publisher(JointState, "joint_states", RELIABLE)
-        self.wrench_pubs = [
-            self.create_publisher(WrenchStamped, f"gripper/{finger}/wrench", qos_profile_sensor_data)
-            for finger in FINGERS
-        ]
-        self.description_pub = self.create_publisher(String, "robot_description", LATCHED)
-        self.gt_odom_pub = self.create_publisher(Odometry, "ground_truth/odom", RELIABLE)
-        self.gt_object_pub = self.create_publisher(Odometry, "ground_truth/object", RELIABLE)
-        self.gt_contacts_pub = self.create_publisher(ContactArray, "ground_truth/contacts", RELIABLE)
-        self.markers_pub = self.create_publisher(MarkerArray, "scene/markers", RELIABLE)
-        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "diagnostics", RELIABLE)
-        self.create_subscription(Float64MultiArray, "thrusters/command", self.on_thrust, RELIABLE)
-        self.create_subscription(JointState, "arm/command", self.on_arm, RELIABLE)
-        self.create_subscription(JointState, "gripper/command", self.on_gripper, RELIABLE)
-        self.description_pub.publish(String(data=self.model.description.urdf))
-        self.ticks = 0
-        self.stop_requested = threading.Event()
-        self.diagnostics_period = 1.0 / float(settings["diagnostics_rate"])
-        self.last_diagnostics = (time.monotonic(), 0.0)
-        self.get_logger().info(
-            f"simulator ready: {self.stepping} stepping, {self.period * 1e3:.0f} ms ticks, "
-            f"{self.scenario.physics.scheme} at {self.scenario.physics.step:g} s, seed {int(settings['seed'])}"
+        self.gravity = c.robot.gravity if c.physics.gravity else 0.0
+        self.dvl_offset = np.asarray(c.robot.sensors.dvl_position, dtype=float)
+        self.gate = CommandGate(
+            [ACTUATOR_OF_TOPIC[t] for t in c.lockstep_commands],
+            c.lockstep_timeout,
+            round(c.command_timeout * 1e9),
+            self.period_ns,
+            c.control_period / c.realtime_factor,
+            realtime=c.stepping == "realtime",
         )
+        self.rejected: dict[tuple[str, Fault], int] = {}
+        self.hold: dict[str, np.ndarray] = {}  # joint positions an actuator in its safe state holds
+        self.tick = 0
+        self.stack_ready: Readiness | None = None
+        self.stop_requested = threading.Event()
+        self.last_diagnostics = (time.monotonic(), 0)
+        self.warned_publishers: set[str] = set()
+        self.gt_odom, self.gt_object, self.gt_contacts = Odometry(), Odometry(), ContactArray()
+
+        self.clock_pub = self.create_publisher(Clock, contract.CLOCK, RELIABLE)
+        self.gps_pub = self.create_publisher(NavSatFix, contract.GPS, SENSOR)
+        self.pressure_pub = self.create_publisher(FluidPressure, contract.PRESSURE, SENSOR)
+        self.imu_pub = self.create_publisher(Imu, contract.IMU, SENSOR)
+        self.dvl_pub = self.create_publisher(TwistWithCovarianceStamped, contract.DVL, SENSOR)
+        self.wrench_pubs = [self.create_publisher(WrenchStamped, t, SENSOR) for t in contract.WRENCH_TOPICS]
+        # joint_states is the tick: reliable, so that no reader that asks for reliable delivery misses one
+        self.joint_pub = self.create_publisher(JointState, contract.JOINT_STATES, RELIABLE)
+        self.image_pub = self.create_publisher(Image, contract.IMAGE, SENSOR)
+        self.info_pub = self.create_publisher(CameraInfo, contract.CAMERA_INFO, SENSOR)
+        self.description_pub = self.create_publisher(String, contract.ROBOT_DESCRIPTION, LATCHED)
+        self.simulator_info_pub = self.create_publisher(SimulatorInfo, contract.SIMULATOR_INFO, LATCHED)
+        # Ground truth is reliable so that bags hold every sample.
+        self.gt_odom_pub = self.create_publisher(Odometry, contract.GROUND_TRUTH_ODOM, RELIABLE)
+        self.gt_object_pub = self.create_publisher(Odometry, contract.GROUND_TRUTH_OBJECT, RELIABLE)
+        self.gt_contacts_pub = self.create_publisher(ContactArray, contract.GROUND_TRUTH_CONTACTS, RELIABLE)
+        self.markers_pub = self.create_publisher(MarkerArray, contract.SCENE_MARKERS, RELIABLE)
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, contract.DIAGNOSTICS, RELIABLE)
+        self.create_subscription(Float64MultiArray, contract.THRUST_COMMAND, self.on_thrust, RELIABLE)
+        self.create_subscription(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, self.on_thrust_stamped, RELIABLE)
+        self.create_subscription(JointState, contract.ARM_COMMAND, self.on_arm, RELIABLE)
+        self.create_subscription(JointState, contract.GRIPPER_COMMAND, self.on_gripper, RELIABLE)
+        self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
+        self.description_pub.publish(String(data=self.model.description.urdf))
+        self.simulator_info_pub.publish(self.simulator_info())
+        self.get_logger().info(
+            f"simulator ready: contract v{CONTRACT_VERSION}, {c.stepping} stepping, {c.control_period * 1e3:g} ms "
+            f"ticks, {c.physics.scheme} at {c.physics.step:g} s, seed {c.seed}"
+        )
+
+    def simulator_info(self) -> SimulatorInfo:
+        c = self.config
+        info = SimulatorInfo(
+            contract_version=CONTRACT_VERSION,
+            name="iauv_sim",
+            stepping=c.stepping,
+            control_period_ns=self.period_ns,
+            realtime_factor=c.realtime_factor,
+            session=time.time_ns(),
+        )
+        info.published_topics = sorted({publisher.topic_name for publisher in self.publishers})
+        return info
 
     # -- commands --------------------------------------------------------------------------------
     def reject(self, topic: str, fault: Fault, detail: str) -> None:
         key = (topic, fault)
-        if self.rejected[key] == 0:
-            self.get_logger().error(
-                f"rejected a command on {topic}: {fault.value} ({detail}); the last valid command holds"
-            )
-        self.rejected[key] += 1
+        if key not in self.rejected:
+            self.get_logger().error(f"rejected a command on {topic}: {fault.value} ({detail})")
+        self.rejected[key] = self.rejected.get(key, 0) + 1
 
     def on_thrust(self, message: Float64MultiArray) -> None:
-        verdict = validate_thrust(message.data, self.thrust.size)
+        verdict = validate_thrust(message.data, self.model.core.num_thrusters)
         if verdict.fault is not None:
-            self.reject("thrusters/command", verdict.fault, verdict.detail)
-            return
-        with self.commands_lock:
-            self.thrust = verdict.values
-        self.gate.arrived("thrusters/command", None)
+            self.reject(contract.THRUST_COMMAND, verdict.fault, verdict.detail)
+        else:
+            self.gate.offer(THRUSTERS, None, verdict.values)
 
-    def _on_efforts(self, topic: str, message: JointState, joints: list[str]) -> np.ndarray | None:
+    def on_thrust_stamped(self, message: ThrusterCommand) -> None:
+        verdict = validate_thrust(message.thrust, self.model.core.num_thrusters)
+        if verdict.fault is not None:
+            self.reject(contract.THRUST_COMMAND_STAMPED, verdict.fault, verdict.detail)
+        else:
+            self.gate.offer(THRUSTERS, stamp_of(message), verdict.values)
+
+    def _on_efforts(self, topic: str, actuator: str, message: JointState, joints: tuple[str, ...]) -> None:
         verdict = validate_efforts(list(message.name), list(message.effort), joints)
         if verdict.fault is not None:
             self.reject(topic, verdict.fault, verdict.detail)
-            return None
-        return verdict.values
+        else:
+            self.gate.offer(actuator, stamp_of(message), verdict.values)
 
     def on_arm(self, message: JointState) -> None:
-        values = self._on_efforts("arm/command", message, ARM_JOINTS)
-        if values is None:
-            return
-        with self.commands_lock:
-            self.arm_effort = values
-        self.gate.arrived("arm/command", message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec)
+        self._on_efforts(contract.ARM_COMMAND, ARM, message, ARM_JOINTS)
 
     def on_gripper(self, message: JointState) -> None:
-        values = self._on_efforts("gripper/command", message, FINGER_JOINTS)
-        if values is None:
-            return
-        with self.commands_lock:
-            self.gripper_effort = values
-        self.gate.arrived("gripper/command", message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec)
+        self._on_efforts(contract.GRIPPER_COMMAND, GRIPPER, message, FINGER_JOINTS)
+
+    def on_stack_ready(self, message: Readiness) -> None:
+        self.stack_ready = message
 
     # -- publishing one tick ---------------------------------------------------------------------
-    def time_ns(self) -> int:
-        return round(self.model.time * 1e9)
+    def sensor_stamp(self, now: int) -> int:
+        return max(now - self.stamp_offset_ns, 0)
 
-    def imu_kinematics(self) -> ImuKinematics:
-        placement = self.model.frame_placement("imu_link")
-        return ImuKinematics(self.model.time, placement[:3, :3], self.model.frame_velocity("imu_link")[:3])
-
-    def publish_tick_sensors(self, now: int) -> None:
-        """Everything of the tick except joint_states."""
-        model, due = self.model, {name: s.due(self.model.time) for name, s in self.schedules.items()}
-        self.clock_pub.publish(Clock(clock=msgs.stamp(now)))
+    def imu_sample(self, now: int, evaluation: Evaluation) -> msgs.ImuSample:
+        """The IMU's means over the sample period that ends now; the first sample (there is no period
+        before it) reports the instantaneous rate and specific force."""
+        model = self.model
         vehicle = model.vehicle_state()
-        rotation = msgs.quaternion_to_matrix(vehicle.orientation)
+        placement = model.frame_placement(contract.IMU_FRAME)
+        kinematics = ImuKinematics(now * 1e-9, placement[:3, :3], model.frame_velocity(contract.IMU_FRAME)[:3])
+        if self.imu_previous is None:
+            rate = vehicle.angular_velocity
+            gravity = placement[:3, :3].T @ np.array([0.0, 0.0, self.gravity])
+            specific_force = evaluation.vehicle_linear_acceleration + gravity
+        else:
+            rate, specific_force = strapdown_means(self.imu_previous, kinematics, self.gravity)
+        self.imu_previous = kinematics
+        return self.imu.sample(vehicle.orientation, rate, specific_force, self.rng)
+
+    def publish_tick(self, now: int, due: dict[str, bool], evaluation: Evaluation) -> None:
+        """/clock, the controller-facing sensors due at the tick, then joint_states (the tick)."""
+        model, c = self.model, self.config
+        stamp = self.sensor_stamp(now)
+        self.clock_pub.publish(Clock(clock=to_stamp(now)))
         if due["imu"]:
-            kinematics = self.imu_kinematics()
-            if self.imu_previous is None:  # the first sample: instantaneous values
-                acceleration, _ = model.vehicle_acceleration()
-                rate, specific_force = (
-                    vehicle.angular_velocity,
-                    acceleration + rotation.T @ np.array([0.0, 0.0, self.gravity]),
-                )
-            else:
-                rate, specific_force = strapdown_means(self.imu_previous, kinematics, self.gravity)
-            self.imu_previous = kinematics
-            sample = self.imu.sample(vehicle.orientation, rate, specific_force, self.rng)
-            message = Imu()
-            message.header.stamp, message.header.frame_id = msgs.stamp(now), "imu_link"
-            message.orientation = msgs.quaternion(sample.orientation)
-            message.angular_velocity = msgs.vector(sample.angular_velocity)
-            message.linear_acceleration = msgs.vector(sample.linear_acceleration)
-            (
-                message.orientation_covariance,
-                message.angular_velocity_covariance,
-                message.linear_acceleration_covariance,
-            ) = self.imu_covariances
-            self.imu_pub.publish(message)
+            sample = self.imu_sample(now, evaluation)
+            self.imu_pub.publish(msgs.imu(stamp, contract.IMU_FRAME, sample, self.imu_covariances))
         if due["pressure"]:
-            sensor_z = model.frame_placement("pressure_link")[2, 3]
-            pressure, variance = absolute_pressure(
-                self.scenario.depth_of(sensor_z), self.rho, self.hydrostatic_gravity, self.pressure_config, self.rng
+            sensor_z = model.frame_placement(contract.PRESSURE_FRAME)[2, 3]
+            pascal, variance = absolute_pressure(
+                self.scenario.depth_of(sensor_z), c.robot.water_density, c.robot.gravity, c.sensors.pressure, self.rng
             )
-            message = FluidPressure(fluid_pressure=pressure, variance=variance)
-            message.header.stamp, message.header.frame_id = msgs.stamp(now), "pressure_link"
-            self.pressure_pub.publish(message)
+            self.pressure_pub.publish(msgs.pressure(stamp, contract.PRESSURE_FRAME, pascal, variance))
         if due["dvl"]:
+            vehicle = model.vehicle_state()
             linear = vehicle.linear_velocity + np.cross(vehicle.angular_velocity, self.dvl_offset)
-            altitude = model.frame_placement("dvl_link")[2, 3] - self.scenario.floor_z
-            measured = dvl_velocity(linear, altitude, self.dvl_config, self.rng)
+            altitude = model.frame_placement(contract.DVL_FRAME)[2, 3] - self.scenario.floor_z
+            measured = dvl_velocity(linear, altitude, c.sensors.dvl, self.rng)
             if measured is not None:
-                message = TwistWithCovarianceStamped()
-                message.header.stamp, message.header.frame_id = msgs.stamp(now), "dvl_link"
-                message.twist.twist.linear = msgs.vector(measured)
-                covariance = np.zeros((6, 6))
-                covariance[:3, :3] = np.eye(3) * self.dvl_config.velocity_sigma**2
-                covariance[3:, 3:] = -np.eye(3)  # angular velocity: not measured
-                message.twist.covariance = list(covariance.ravel())
-                self.dvl_pub.publish(message)
+                self.dvl_pub.publish(msgs.dvl(stamp, contract.DVL_FRAME, measured, c.sensors.dvl.velocity_sigma))
         if due["gps"]:
-            fix = gps_fix(model.frame_placement("gps_link")[:3, 3], self.scenario.surface_z, self.gps_config, self.rng)
-            message = NavSatFix()
-            message.header.stamp, message.header.frame_id = msgs.stamp(now), "gps_link"
-            message.status.service = NavSatStatus.SERVICE_GPS
-            if fix.has_fix:
-                message.status.status = NavSatStatus.STATUS_FIX
-                message.latitude, message.longitude, message.altitude = fix.latitude, fix.longitude, fix.altitude
-                message.position_covariance = list(fix.covariance.ravel())
-                message.position_covariance_type = NavSatFix.COVARIANCE_TYPE_DIAGONAL_KNOWN
-            else:
-                message.status.status = NavSatStatus.STATUS_NO_FIX
-                message.latitude = message.longitude = message.altitude = float("nan")
-                message.position_covariance_type = NavSatFix.COVARIANCE_TYPE_UNKNOWN
-            self.gps_pub.publish(message)
+            antenna = model.frame_placement(contract.GPS_FRAME)[:3, 3]
+            fix = gps_fix(antenna, self.scenario.surface_z, c.sensors.gps, self.rng)
+            self.gps_pub.publish(msgs.gps(stamp, contract.GPS_FRAME, fix))
         if due["wrench"]:
-            for publisher, finger, wrench in zip(self.wrench_pubs, FINGERS, model.fingertip_wrenches(), strict=True):
-                message = WrenchStamped()
-                message.header.stamp, message.header.frame_id = msgs.stamp(now), f"{finger}_tip"
-                message.wrench.force = msgs.vector(wrench[:3])
-                message.wrench.torque = msgs.vector(wrench[3:])
-                publisher.publish(message)
-        if due["camera"]:
-            self.publish_camera(now)
-        if due["ground_truth"]:
-            self.gt_odom_pub.publish(msgs.odometry(now, "world", "base_link", vehicle, message=self.gt_odom))
-            self.gt_object_pub.publish(
-                msgs.odometry(now, "world", "object", model.object_state(), twist_in_world=True, message=self.gt_object)
-            )
-            self.gt_contacts_pub.publish(msgs.contact_array(now, "world", model.contacts(), message=self.gt_contacts))
-        if due["markers"]:
-            self.markers_pub.publish(self.scene_markers.build(now))
-        self.joint_states_due = due["joint_states"]
-
-    def camera_scene(self) -> Scene:
-        model = self.model
-        fingers = [
-            (
-                model.frame_placement(f"{finger}_base")[:3, 3],
-                model.frame_placement(f"{finger}_link_2")[:3, 3],
-                model.frame_placement(f"{finger}_distal")[:3, 3],
-            )
-            for finger in FINGERS
-        ]
-        gripper = model.robot["gripper"]
-        return Scene(
-            camera_pose=model.frame_placement("camera_optical"),
-            floor_z=self.scenario.floor_z,
-            object_pose=model.frame_placement("object"),
-            object_radius=self.object.radius,
-            object_half_length=0.5 * self.object.length,
-            fingers=fingers,
-            phalanx_radius=float(gripper["phalanx_radius"]),
-            fingertip_radius=float(gripper["fingertip_radius"]),
-        )
-
-    def publish_camera(self, now: int) -> None:
-        pixels = self.renderer.render(self.camera_scene(), self.rng)
-        self.image_pub.publish(msgs.image(now, "camera_optical", pixels))
-        c = self.camera_config
-        self.info_pub.publish(msgs.camera_info(now, "camera_optical", c.width, c.height, c.intrinsics()))
-
-    def publish_joint_states(self, now: int) -> None:
-        model = self.model
+            for publisher, finger, wrench in zip(self.wrench_pubs, FINGERS, evaluation.fingertip_wrenches, strict=True):
+                publisher.publish(msgs.wrench(stamp, contract.fingertip_frame(finger), wrench))
+        self.gate.open(now)  # before the tick goes out: an answer may come back before publish() returns
         self.joint_pub.publish(
             msgs.joint_state(
                 now, model.joint_names, model.joint_positions(), model.joint_velocities(), model.applied_effort()
             )
         )
 
+    def publish_off_path(self, now: int, due: dict[str, bool], evaluation: Evaluation) -> None:
+        """What the loop does not wait for: camera image and info, ground truth, markers, diagnostics."""
+        model = self.model
+        if due["camera"]:
+            stamp = self.sensor_stamp(now)
+            pixels = self.renderer.render(self.camera_scene(), self.rng)
+            self.image_pub.publish(msgs.image(stamp, contract.CAMERA_OPTICAL, pixels))
+            camera = self.config.sensors.camera
+            self.info_pub.publish(
+                msgs.camera_info(stamp, contract.CAMERA_OPTICAL, camera.width, camera.height, self.intrinsics)
+            )
+        if due["ground_truth"]:
+            v = model.vehicle_state()
+            self.gt_odom_pub.publish(
+                odometry(
+                    now,
+                    contract.WORLD,
+                    contract.BASE_LINK,
+                    v.position,
+                    v.orientation,
+                    v.linear_velocity,
+                    v.angular_velocity,
+                    self.gt_odom,
+                )
+            )
+            o = model.object_state()
+            rotation = model.frame_placement(contract.OBJECT)[:3, :3]
+            self.gt_object_pub.publish(
+                odometry(
+                    now,
+                    contract.WORLD,
+                    contract.OBJECT,
+                    o.position,
+                    o.orientation,
+                    rotation @ o.linear_velocity,
+                    rotation @ o.angular_velocity,
+                    self.gt_object,
+                )
+            )
+            self.gt_contacts_pub.publish(
+                msgs.contact_array(now, contract.WORLD, evaluation.contacts, message=self.gt_contacts)
+            )
+        if due["markers"]:
+            self.markers_pub.publish(self.scene_markers.build(now, evaluation.contacts))
+        self.publish_diagnostics(now)
+
+    def camera_scene(self) -> Scene:
+        frames = [contract.CAMERA_OPTICAL, contract.OBJECT]
+        for finger in FINGERS:
+            frames += [contract.finger_base_frame(finger), f"{finger}_link_2", contract.distal_frame(finger)]
+        placements = self.model.core.frame_placements(frames)
+        gripper = self.config.robot.gripper
+        return Scene(
+            camera_pose=placements[0],
+            floor_z=self.scenario.floor_z,
+            object_pose=placements[1],
+            object_radius=self.config.object.radius,
+            object_half_length=0.5 * self.config.object.length,
+            fingers=[tuple(placements[2 + 3 * k + j][:3, 3] for j in range(3)) for k in range(len(FINGERS))],
+            phalanx_radius=gripper.phalanx_radius,
+            fingertip_radius=gripper.fingertip_radius,
+        )
+
     # -- diagnostics -----------------------------------------------------------------------------
-    def publish_diagnostics(self) -> None:
-        wall = time.monotonic()
-        last_wall, last_sim = self.last_diagnostics
-        if wall - last_wall < self.diagnostics_period:
-            return
-        rtf = (self.model.time - last_sim) / max(wall - last_wall, 1e-9)
-        self.last_diagnostics = (wall, self.model.time)
-        status = DiagnosticStatus(name="iauv_sim: simulator", hardware_id="iauv_sim")
-        problems = self.gate.missed_ticks + sum(self.rejected.values())
-        status.level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
-        status.message = f"{self.gate.missed_ticks} missed ticks, {sum(self.rejected.values())} rejected commands"
+    def timing_values(self) -> dict[str, str]:
+        """The diagnostics' key-value pairs (docs/interfaces.md, "Diagnostics")."""
+        timing = self.gate.timing()
         values = {
-            "stepping": self.stepping,
-            "sim_time": f"{self.model.time:.3f}",
-            "ticks": str(self.ticks),
-            "answered_ticks": str(self.gate.answered_ticks),
-            "missed_ticks": str(self.gate.missed_ticks),
-            "real_time_factor": f"{rtf:.3f}",
+            "contract_version": str(CONTRACT_VERSION),
+            "stepping": self.config.stepping,
+            "sim_time": f"{self.tick * self.period_ns * 1e-9:.3f}",
+            "ticks": str(timing["ticks"]),
+            "unanswered_ticks": str(timing["unanswered_ticks"]),
+            "ticks_answered_in_time": str(timing["ticks_answered_in_time"]),
+            "silent": ", ".join(timing["silent"]),
+            "safe_state": ", ".join(self.gate.in_safe_state(self.tick * self.period_ns)),
         }
+        for name in ("latency", "age", "jitter"):
+            for key, value in timing[name].items():
+                values[f"command_{name}_{key}_ms" if name != "jitter" else f"tick_jitter_{key}_ms"] = (
+                    f"{value * 1e3:.3f}"
+                )
+        for key, count in timing["refused"].items():
+            values[f"refused {key}"] = str(count)
         for (topic, fault), count in sorted(self.rejected.items(), key=lambda item: (item[0][0], item[0][1].name)):
             values[f"rejected {topic}: {fault.value}"] = str(count)
+        for topic in (
+            contract.THRUST_COMMAND,
+            contract.THRUST_COMMAND_STAMPED,
+            contract.ARM_COMMAND,
+            contract.GRIPPER_COMMAND,
+        ):
+            publishers = self.count_publishers(self.resolve_topic_name(topic))
+            if publishers > 1:
+                values[f"publishers {topic}"] = str(publishers)
+        return values
+
+    def publish_diagnostics(self, now: int, force: bool = False) -> None:
+        wall = time.monotonic()
+        last_wall, last_tick = self.last_diagnostics
+        if not force and wall - last_wall < 1.0 / self.config.diagnostics_rate:
+            return
+        values = self.timing_values()
+        values["real_time_factor"] = (
+            f"{(self.tick - last_tick) * self.period_ns * 1e-9 / max(wall - last_wall, 1e-9):.3f}"
+        )
+        self.last_diagnostics = (wall, self.tick)
+        problems = [k for k in values if k.startswith(("rejected", "refused", "publishers"))]
+        problems += ["safe state"] if values["safe_state"] else []
+        status = DiagnosticStatus(name="iauv_sim: simulator", hardware_id="iauv_sim")
+        status.level = DiagnosticStatus.WARN if problems or int(values["unanswered_ticks"]) else DiagnosticStatus.OK
+        status.message = f"{values['unanswered_ticks']} unanswered ticks; " + (
+            ", ".join(sorted(problems)) if problems else "no refused or rejected command"
+        )
         status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
         array = DiagnosticArray(status=[status])
-        array.header.stamp = msgs.stamp(self.time_ns())
+        array.header.stamp = to_stamp(now)
         self.diagnostics_pub.publish(array)
+        for key in problems:
+            if key.startswith("publishers") and key not in self.warned_publishers:
+                self.warned_publishers.add(key)
+                self.get_logger().warning(f"{values[key]} nodes publish on {key.removeprefix('publishers ')}")
 
     # -- stepping --------------------------------------------------------------------------------
-    def wait_for_peers(self) -> None:
-        """Lockstep: hold the first tick until every lockstep topic has a publisher."""
-        if not (self.stepping == "lockstep" and bool(self.settings["lockstep_wait_for_peers"])):
-            return
+    def wait_for_start(self) -> None:
+        """Before tick 0 (docs/interfaces.md, "Start-up"): the handshake, or contract v1's peers and settle."""
+        c = self.config
         waited = time.monotonic()
+        topics = [self.resolve_topic_name(t) for t in c.lockstep_commands]
         while self.context.ok() and not self.stop_requested.is_set():
-            missing = [t for t in self.gate.topics if self.count_publishers(self.resolve_topic_name(t)) == 0]
-            if not missing:
+            handshake = c.startup == "handshake" or (
+                c.startup == "auto" and self.count_publishers(self.resolve_topic_name(contract.STACK_READY)) > 0
+            )
+            if handshake and self.stack_ready is not None and self.stack_ready.ready:
+                return
+            missing = [t for t in topics if self.count_publishers(t) == 0]
+            if not handshake and (not c.lockstep_wait_for_peers or c.stepping == "realtime" or not missing):
                 break
             if time.monotonic() - waited > 5.0:
-                self.get_logger().info(f"waiting for controllers to publish on {', '.join(missing)}")
+                waiting = self.stack_ready.detail if handshake and self.stack_ready else ", ".join(missing)
+                self.get_logger().info(f"waiting before the first tick for: {waiting or contract.STACK_READY}")
                 waited = time.monotonic()
             time.sleep(0.02)
-        time.sleep(float(self.settings["startup_settle"]))
+        settle_end = time.monotonic() + c.startup_settle
+        while self.context.ok() and not self.stop_requested.is_set() and time.monotonic() < settle_end:
+            if self.count_publishers(self.resolve_topic_name(contract.STACK_READY)) > 0 and c.startup == "auto":
+                return self.wait_for_start()  # a v2 stack showed up during the settle
+            time.sleep(0.02)
+        if c.startup == "auto":
+            self.get_logger().warning(
+                f"no node publishes {contract.STACK_READY}: a contract v1 stack, started after {c.startup_settle} s"
+            )
 
-    def advance(self) -> None:
-        with self.commands_lock:
-            effort = np.concatenate([self.arm_effort, self.gripper_effort])
-            thrust = self.thrust.copy()
-        self.model.set_commands(thrust, effort)
-        self.model.advance(self.period)
-        self.ticks += 1
+    def apply(self, now: int, commands: dict[str, np.ndarray | None]) -> None:
+        """The tick's commands, or the safe state of an actuator that has none."""
+        model, safe = self.model, self.config.safe_state
+        q, v = model.joint_positions(), model.joint_velocities()
+        efforts = []
+        for actuator, gains, joints in (
+            (ARM, (safe.arm_stiffness, safe.arm_damping), slice(0, 7)),
+            (GRIPPER, (safe.finger_stiffness, safe.finger_damping), slice(7, 13)),
+        ):
+            if commands[actuator] is not None:
+                self.hold.pop(actuator, None)
+                efforts.append(commands[actuator])
+                continue
+            if actuator not in self.hold:
+                self.hold[actuator] = q[joints].copy()
+                if now > 0:
+                    self.get_logger().warning(f"{actuator}: no command for {self.config.command_timeout} s: holding")
+            efforts.append(gains[0] * (self.hold[actuator] - q[joints]) - gains[1] * v[joints])
+        thrust = commands[THRUSTERS]
+        if thrust is None:
+            thrust = np.zeros(model.core.num_thrusters)
+            if THRUSTERS not in self.hold and now > 0:
+                self.get_logger().warning(f"thrusters: no command for {self.config.command_timeout} s: zero thrust")
+            self.hold[THRUSTERS] = thrust
+        else:
+            self.hold.pop(THRUSTERS, None)
+        model.set_commands(thrust, np.concatenate(efforts))
 
     def run(self, until: float | None = None) -> None:
         """Step until shutdown (or sim time `until` [s], or stop()); publishing into a context that a
         signal has just shut down ends the loop."""
         try:
             self.step_until(until)
-        except RCLError:
+        except Exception:
             if self.context.ok():
                 raise
 
@@ -389,64 +439,51 @@ class Simulator(Node):
         self.stop_requested.set()
 
     def step_until(self, until: float | None) -> None:
-        self.wait_for_peers()
-        wall_start = time.monotonic()
-        factor = float(self.settings["realtime_factor"])
+        c = self.config
+        if self.tick == 0:
+            self.wait_for_start()
+        wall_start = time.monotonic() - self.tick * c.control_period / c.realtime_factor
+        last_tick = None if until is None else round(until * 1e9) // self.period_ns
         while self.context.ok() and not self.stop_requested.is_set():
-            if until is not None and self.model.time >= until - 0.5 * self.period:
+            if last_tick is not None and self.tick >= last_tick:
                 break
-            now = self.time_ns()
-            self.publish_tick_sensors(now)
-            if self.stepping == "lockstep":
-                self.gate.open(now)
-                if self.joint_states_due:
-                    self.publish_joint_states(now)
+            now = self.tick * self.period_ns
+            due = {name: schedule.due(self.tick) for name, schedule in self.schedules.items()}
+            evaluation = self.model.evaluation()
+            self.publish_tick(now, due, evaluation)
+            self.publish_off_path(now, due, evaluation)
+            if c.stepping == "lockstep":
                 missing = self.gate.wait()
-                count = self.gate.missed_ticks
-                if missing and (count in (1, 10, 100) or count % 1000 == 0):
+                if missing:
                     self.get_logger().warning(
-                        f"tick at {self.model.time:.2f} s missed (no command on {', '.join(missing)}); "
-                        f"{self.gate.missed_ticks} missed so far, holding the last commands"
+                        f"tick at {now * 1e-9:.2f} s: no command from {', '.join(missing)} within "
+                        f"{c.lockstep_timeout} s; later ticks do not wait for it until it answers again"
                     )
             else:
-                if self.joint_states_due:
-                    self.publish_joint_states(now)
-                delay = wall_start + (self.model.time + self.period) / factor - time.monotonic()
+                delay = wall_start + (self.tick + 1) * c.control_period / c.realtime_factor - time.monotonic()
                 if delay > 0.0:
                     time.sleep(delay)
-            self.advance()
-            self.publish_diagnostics()
-
-
-def spin_in_background(node: Node) -> tuple[SingleThreadedExecutor, threading.Thread]:
-    """Serve the node's subscriptions in a thread while the stepping loop runs."""
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-
-    def spin() -> None:
-        with contextlib.suppress(ExternalShutdownException):
-            executor.spin()
-
-    thread = threading.Thread(target=spin, daemon=True)
-    thread.start()
-    return executor, thread
+            self.apply(now, self.gate.close(now))
+            self.model.advance(c.control_period)
+            self.tick += 1
 
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     node: Simulator | None = None
-    spinner: tuple[SingleThreadedExecutor, threading.Thread] | None = None
+    spinner = None
     try:
         node = Simulator()
         spinner = spin_in_background(node)
         node.run()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as error:
-        if node is None:
-            rclpy.logging.get_logger("simulator").fatal(f"bad configuration: {error}")
-            raise SystemExit(2) from error
-        raise
+    except (ConfigurationError, ValueError) as error:
+        if node is not None:
+            raise
+        problems = error.problems if isinstance(error, ConfigurationError) else [str(error)]
+        report_configuration_error("simulator", ConfigurationError(problems))
+        raise SystemExit(2) from None
     finally:
         if spinner is not None:
             # stop the executor thread before the node goes: a thread still inside rclpy at exit aborts

@@ -16,34 +16,26 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ElementTree
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
+from iauv_common import contract
+from iauv_common.contract import ARM_JOINTS, FINGERS
+from iauv_common.geometry import homogeneous, roll_pitch_yaw, rotation_about
 from numpy.typing import NDArray
 
-ARM_JOINTS = [f"arm_joint_{k}" for k in range(1, 8)]
-FINGERS = ["finger_1", "finger_2", "finger_3"]
-FINGER_JOINTS = [f"{finger}_joint_{k}" for finger in FINGERS for k in (1, 2)]
-ACTUATED_JOINTS = ARM_JOINTS + FINGER_JOINTS
-FINGERTIP_FRAMES = [f"{finger}_tip" for finger in FINGERS]
-DISTAL_FRAMES = [f"{finger}_distal" for finger in FINGERS]
+from iauv_sim.config import Robot
 
 
 def rotation_x(angle: float) -> NDArray[np.float64]:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    return rotation_about("x", angle)
+
+
+def rotation_y(angle: float) -> NDArray[np.float64]:
+    return rotation_about("y", angle)
 
 
 def rotation_z(angle: float) -> NDArray[np.float64]:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def homogeneous(rotation: NDArray[np.float64], translation: NDArray[np.float64] | list[float]) -> NDArray[np.float64]:
-    transform = np.eye(4)
-    transform[:3, :3] = rotation
-    transform[:3, 3] = translation
-    return transform
+    return rotation_about("z", angle)
 
 
 def dh_transform(a: float, alpha: float, d: float, theta: float) -> NDArray[np.float64]:
@@ -57,18 +49,6 @@ def dh_transform(a: float, alpha: float, d: float, theta: float) -> NDArray[np.f
     tx = homogeneous(np.eye(3), [a, 0.0, 0.0])
     rx = homogeneous(rotation_x(alpha), [0.0, 0.0, 0.0])
     return rz @ tz @ tx @ rx
-
-
-def rpy_from_matrix(rotation: NDArray[np.float64]) -> tuple[float, float, float]:
-    """URDF roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix."""
-    pitch = math.atan2(-rotation[2, 0], math.hypot(rotation[0, 0], rotation[1, 0]))
-    if abs(math.cos(pitch)) < 1e-12:
-        roll = math.atan2(-rotation[1, 2], rotation[1, 1])
-        yaw = 0.0
-    else:
-        roll = math.atan2(rotation[2, 1], rotation[2, 2])
-        yaw = math.atan2(rotation[1, 0], rotation[0, 0])
-    return roll, pitch, yaw
 
 
 def cylinder_inertia(mass: float, radius: float, length: float) -> tuple[float, float]:
@@ -103,7 +83,22 @@ class RobotDescription:
 
 def _axis_x_to_z() -> NDArray[np.float64]:
     """Rotation whose x axis is the link's z axis (hydrodynamic frame of a cylinder along a link's z)."""
-    return _rotation_y(-0.5 * math.pi)
+    return rotation_y(-0.5 * math.pi)
+
+
+Shape = tuple[str, dict[str, str], NDArray[np.float64]]  # URDF geometry element, attributes, origin
+
+
+def cylinder(radius: float, length: float, origin: NDArray[np.float64]) -> Shape:
+    return "cylinder", {"radius": f"{radius:.17g}", "length": f"{length:.17g}"}, origin
+
+
+def sphere(radius: float, origin: NDArray[np.float64]) -> Shape:
+    return "sphere", {"radius": f"{radius:.17g}"}, origin
+
+
+def box(size: tuple[float, float, float], origin: NDArray[np.float64]) -> Shape:
+    return "box", {"size": " ".join(f"{v:.17g}" for v in size)}, origin
 
 
 class UrdfWriter:
@@ -114,7 +109,7 @@ class UrdfWriter:
 
     @staticmethod
     def _origin(parent: ElementTree.Element, transform: NDArray[np.float64]) -> None:
-        roll, pitch, yaw = rpy_from_matrix(transform[:3, :3])
+        roll, pitch, yaw = roll_pitch_yaw(transform[:3, :3])
         xyz = transform[:3, 3]
         ElementTree.SubElement(
             parent,
@@ -123,14 +118,21 @@ class UrdfWriter:
             rpy=f"{roll:.17g} {pitch:.17g} {yaw:.17g}",
         )
 
+    def _geometry(self, link: ElementTree.Element, kind: str, shape: Shape) -> None:
+        name, attributes, origin = shape
+        element = ElementTree.SubElement(link, kind)
+        self._origin(element, origin)
+        ElementTree.SubElement(ElementTree.SubElement(element, "geometry"), name, **attributes)
+
     def link(
         self,
         name: str,
         mass: float = 0.0,
         com: NDArray[np.float64] | None = None,
         inertia_diagonal: tuple[float, float, float] | None = None,
-        visual: tuple[str, dict[str, str], NDArray[np.float64]] | None = None,
+        shapes: list[Shape] = (),
     ) -> None:
+        """A link; each shape is both its visual and its collision geometry."""
         element = ElementTree.SubElement(self.root, "link", name=name)
         if mass > 0.0:
             inertial = ElementTree.SubElement(element, "inertial")
@@ -140,12 +142,9 @@ class UrdfWriter:
             ElementTree.SubElement(
                 inertial, "inertia", ixx=f"{ixx:.17g}", ixy="0", ixz="0", iyy=f"{iyy:.17g}", iyz="0", izz=f"{izz:.17g}"
             )
-        if visual is not None:
-            shape, attributes, origin = visual
-            element_visual = ElementTree.SubElement(element, "visual")
-            self._origin(element_visual, origin)
-            geometry = ElementTree.SubElement(element_visual, "geometry")
-            ElementTree.SubElement(geometry, shape, **attributes)
+        for shape in shapes:
+            self._geometry(element, "visual", shape)
+            self._geometry(element, "collision", shape)
 
     def joint(
         self,
@@ -157,6 +156,7 @@ class UrdfWriter:
         limit: tuple[float, float, float, float] | None = None,
         damping: float = 0.0,
     ) -> None:
+        """A joint; revolute ones turn about their z axis with limit = (lower, upper, effort, velocity)."""
         element = ElementTree.SubElement(self.root, "joint", name=name, type=kind)
         self._origin(element, origin)
         ElementTree.SubElement(element, "parent", link=parent)
@@ -174,8 +174,8 @@ class UrdfWriter:
             )
             ElementTree.SubElement(element, "dynamics", damping=f"{damping:.17g}", friction="0")
 
-    def fixed(self, name: str, parent: str, origin: NDArray[np.float64]) -> None:
-        self.link(name)
+    def fixed(self, name: str, parent: str, origin: NDArray[np.float64], shapes: list[Shape] = ()) -> None:
+        self.link(name, shapes=shapes)
         self.joint(f"{name}_joint", "fixed", parent, name, origin)
 
     def text(self) -> str:
@@ -183,184 +183,180 @@ class UrdfWriter:
         return '<?xml version="1.0"?>\n' + ElementTree.tostring(self.root, encoding="unicode") + "\n"
 
 
-def cylinder_visual(radius: float, length: float, origin: NDArray[np.float64]) -> tuple[str, dict[str, str], NDArray]:
-    return "cylinder", {"radius": f"{radius:.17g}", "length": f"{length:.17g}"}, origin
-
-
-def build_robot_description(robot: dict[str, Any], manipulator: bool = True) -> RobotDescription:
+def build_robot_description(robot: Robot, manipulator: bool = True) -> RobotDescription:
     """Generate the I-AUV's URDF from the `robot` parameters of config/iauv.yaml.
 
+    Every body has its visual and collision geometry (box, cylinders, the fingertip spheres) and its
+    inertia; revolute joints carry their position, effort and velocity limits and viscous damping. The
+    reflected rotor inertia of the drives (URDF has no element for it) and the hydrodynamic
+    coefficients are in the same parameters and in docs/model.md.
+
     Args:
-        robot: the nested `robot` mapping (lengths [m], masses [kg], inertias [kg m^2], angles [rad]).
+        robot: the robot parameters (lengths [m], masses [kg], inertias [kg m^2], angles [rad]).
         manipulator: False gives the vehicle alone (no arm, no gripper), for tests of its hydrodynamics.
     """
-    rho = float(robot["water_density"])
-    vehicle, arm, gripper, sensors = robot["vehicle"], robot["arm"], robot["gripper"], robot["sensors"]
+    rho = robot.water_density
+    vehicle, arm, gripper, sensors = robot.vehicle, robot.arm, robot.gripper, robot.sensors
     writer = UrdfWriter("iauv")
     bodies: list[HydroBody] = []
 
     # Vehicle body at its CG (base_link), FLU.
-    length, breadth, height = float(vehicle["length"]), float(vehicle["breadth"]), float(vehicle["height"])
     writer.link(
-        "base_link",
-        mass=float(vehicle["mass"]),
-        inertia_diagonal=tuple(float(v) for v in vehicle["inertia"]),
-        visual=("box", {"size": f"{length} {breadth} {height}"}, np.eye(4)),
+        contract.BASE_LINK,
+        mass=vehicle.mass,
+        inertia_diagonal=tuple(vehicle.inertia),
+        shapes=[box((vehicle.length, vehicle.breadth, vehicle.height), np.eye(4))],
     )
-    vehicle_volume = float(vehicle["buoyancy_ratio"]) * float(vehicle["mass"]) / rho
+    vehicle_volume = vehicle.buoyancy_ratio * vehicle.mass / rho
     bodies.append(
         HydroBody(
-            "vehicle", "base_link", "vehicle", homogeneous(np.eye(3), vehicle["centre_of_buoyancy"]), vehicle_volume
+            "vehicle",
+            contract.BASE_LINK,
+            "vehicle",
+            homogeneous(np.eye(3), vehicle.centre_of_buoyancy),
+            vehicle_volume,
         )
     )
-    writer.fixed("base_link_frd", "base_link", homogeneous(rotation_x(math.pi), [0.0, 0.0, 0.0]))
-    for sensor in ("imu", "dvl", "pressure", "gps"):
-        writer.fixed(f"{sensor}_link", "base_link", homogeneous(np.eye(3), sensors[f"{sensor}_position"]))
+    writer.fixed(contract.BASE_LINK_FRD, contract.BASE_LINK, homogeneous(rotation_x(math.pi), [0.0, 0.0, 0.0]))
+    mounts = {
+        contract.IMU_FRAME: sensors.imu_position,
+        contract.DVL_FRAME: sensors.dvl_position,
+        contract.PRESSURE_FRAME: sensors.pressure_position,
+        contract.GPS_FRAME: sensors.gps_position,
+    }
+    for frame, position in mounts.items():
+        writer.fixed(frame, contract.BASE_LINK, homogeneous(np.eye(3), position))
 
     if not manipulator:
         return RobotDescription(urdf=writer.text(), hydro_bodies=bodies, fingertip_radius=0.0)
 
     # Arm mount: D-H frame <0>.
-    roll, pitch, yaw = (float(v) for v in arm["mount_rpy"])
-    mount_rotation = rotation_z(yaw) @ _rotation_y(pitch) @ rotation_x(roll)
-    writer.fixed("arm_base", "base_link", homogeneous(mount_rotation, arm["mount_position"]))
+    roll, pitch, yaw = arm.mount_rpy
+    mount_rotation = rotation_z(yaw) @ rotation_y(pitch) @ rotation_x(roll)
+    writer.fixed(contract.ARM_BASE, contract.BASE_LINK, homogeneous(mount_rotation, arm.mount_position))
 
-    dh_a = [float(v) for v in arm["dh_a"]]
-    dh_alpha = [float(v) for v in arm["dh_alpha"]]
-    dh_d = [float(v) for v in arm["dh_d"]]
-    dh_offset = [float(v) for v in arm["dh_theta_offset"]]
-    link_mass, link_radius = float(arm["link_mass"]), float(arm["link_radius"])
-    link_axial, link_transverse, _ = (float(v) for v in arm["link_inertia"])
-    housing_mass, housing_radius, housing_length = (
-        float(arm["housing_mass"]),
-        float(arm["housing_radius"]),
-        float(arm["housing_length"]),
-    )
-    housing_axial, housing_transverse = cylinder_inertia(housing_mass, housing_radius, housing_length)
-    tube_outer = float(arm["tube_outer_radius"])
-    tube_inner = tube_outer - float(arm["tube_wall"])
-    tube_length = dh_d[6]
-    tube_mass = float(arm["tube_density"]) * math.pi * (tube_outer**2 - tube_inner**2) * tube_length
+    link_axial, link_transverse, _ = arm.link_inertia
+    housing_axial, housing_transverse = cylinder_inertia(arm.housing_mass, arm.housing_radius, arm.housing_length)
+    tube_outer = arm.tube_outer_radius
+    tube_inner = tube_outer - arm.tube_wall
+    tube_length = arm.dh_d[6]
+    tube_mass = arm.tube_density * math.pi * (tube_outer**2 - tube_inner**2) * tube_length
     tube_axial = 0.5 * tube_mass * (tube_outer**2 + tube_inner**2)
     tube_transverse = tube_mass * (3.0 * (tube_outer**2 + tube_inner**2) + tube_length**2) / 12.0
     along_z = _axis_x_to_z()
 
-    parent = "arm_base"
+    parent = contract.ARM_BASE
     previous_fixed = np.eye(4)
     for index in range(7):
         number = index + 1
         link_name = f"arm_link_{number}"
-        joint_origin = previous_fixed @ homogeneous(rotation_z(dh_offset[index]), [0.0, 0.0, 0.0])
-        span = dh_d[index]
+        joint_origin = previous_fixed @ homogeneous(rotation_z(arm.dh_theta_offset[index]), [0.0, 0.0, 0.0])
+        span = arm.dh_d[index]
         centre = homogeneous(np.eye(3), [0.0, 0.0, 0.5 * span])
         if number in (3, 5):
-            mass, inertia, kind = link_mass, (link_transverse, link_transverse, link_axial), "arm_link"
-            volume = math.pi * link_radius**2 * abs(span)
-            visual = cylinder_visual(link_radius, abs(span), centre)
+            mass, inertia, kind = arm.link_mass, (link_transverse, link_transverse, link_axial), "arm_link"
+            volume = math.pi * arm.link_radius**2 * abs(span)
+            shape = cylinder(arm.link_radius, abs(span), centre)
         elif number == 7:
             mass, inertia, kind = tube_mass, (tube_transverse, tube_transverse, tube_axial), "tube"
             volume = math.pi * tube_outer**2 * tube_length
-            visual = cylinder_visual(tube_outer, tube_length, centre)
+            shape = cylinder(tube_outer, tube_length, centre)
         else:
-            mass, inertia, kind = housing_mass, (housing_transverse, housing_transverse, housing_axial), "housing"
-            volume = math.pi * housing_radius**2 * housing_length
-            visual = cylinder_visual(housing_radius, housing_length, centre)
-        writer.link(link_name, mass=mass, com=centre, inertia_diagonal=inertia, visual=visual)
-        limit = float(arm["position_limit"][index])
+            mass, inertia, kind = arm.housing_mass, (housing_transverse, housing_transverse, housing_axial), "housing"
+            volume = math.pi * arm.housing_radius**2 * arm.housing_length
+            shape = cylinder(arm.housing_radius, arm.housing_length, centre)
+        writer.link(link_name, mass=mass, com=centre, inertia_diagonal=inertia, shapes=[shape])
+        limit = arm.position_limit[index]
         writer.joint(
             ARM_JOINTS[index],
             "revolute",
             parent,
             link_name,
             joint_origin,
-            limit=(-limit, limit, float(arm["effort_limit"][index]), 2.0),
-            damping=float(arm["joint_damping"]),
+            limit=(-limit, limit, arm.effort_limit[index], arm.velocity_limit[index]),
+            damping=arm.joint_damping,
         )
         bodies.append(HydroBody(link_name, link_name, kind, centre @ homogeneous(along_z, [0, 0, 0]), volume))
-        previous_fixed = dh_transform(dh_a[index], dh_alpha[index], dh_d[index], 0.0)
+        previous_fixed = dh_transform(arm.dh_a[index], arm.dh_alpha[index], arm.dh_d[index], 0.0)
         parent = link_name
-    writer.fixed("arm_flange", "arm_link_7", previous_fixed)
+    writer.fixed(contract.ARM_FLANGE, "arm_link_7", previous_fixed)
 
     # Hand: a cylinder along the flange's z axis; the palm at its far face.
-    hand_radius, hand_length = float(gripper["hand_radius"]), float(gripper["hand_length"])
-    hand_axial, hand_transverse, _ = (float(v) for v in gripper["hand_inertia"])
-    hand_centre = homogeneous(np.eye(3), [0.0, 0.0, 0.5 * hand_length])
+    hand_axial, hand_transverse, _ = gripper.hand_inertia
+    hand_centre = homogeneous(np.eye(3), [0.0, 0.0, 0.5 * gripper.hand_length])
     writer.link(
-        "hand",
-        mass=float(gripper["hand_mass"]),
+        contract.HAND,
+        mass=gripper.hand_mass,
         com=hand_centre,
         inertia_diagonal=(hand_transverse, hand_transverse, hand_axial),
-        visual=cylinder_visual(hand_radius, hand_length, hand_centre),
+        shapes=[cylinder(gripper.hand_radius, gripper.hand_length, hand_centre)],
     )
     # The hand is tied to the flange (D-H frame 7) by a constant transform (section "Arm's reference
     # trajectory generation and control"): a bend of mount_angle about the flange's y axis.
-    mount = homogeneous(_rotation_y(float(gripper["mount_angle"])), [0.0, 0.0, 0.0])
-    writer.joint("hand_joint", "fixed", "arm_flange", "hand", mount)
+    mount = homogeneous(rotation_y(gripper.mount_angle), [0.0, 0.0, 0.0])
+    writer.joint("hand_joint", "fixed", contract.ARM_FLANGE, contract.HAND, mount)
     bodies.append(
         HydroBody(
-            "hand",
-            "hand",
+            contract.HAND,
+            contract.HAND,
             "hand",
             hand_centre @ homogeneous(along_z, [0, 0, 0]),
-            math.pi * hand_radius**2 * hand_length,
+            math.pi * gripper.hand_radius**2 * gripper.hand_length,
         )
     )
     # Palm frame (Figure 15): x_d along the hand's axis outwards, z_d the thumb's joint axis, y_d = z_d x x_d.
     palm_rotation = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
-    writer.fixed("palm", "hand", homogeneous(palm_rotation, [0.0, 0.0, hand_length]))
+    writer.fixed(contract.PALM, contract.HAND, homogeneous(palm_rotation, [0.0, 0.0, gripper.hand_length]))
     camera_rotation = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
-    writer.fixed("camera_optical", "palm", homogeneous(camera_rotation, [float(gripper["camera_offset"]), 0.0, 0.0]))
+    writer.fixed(
+        contract.CAMERA_OPTICAL, contract.PALM, homogeneous(camera_rotation, [gripper.camera_offset, 0.0, 0.0])
+    )
 
     # Fingers: frame 7 of finger k on the palm's rim at angle phi_k, x along the hand's axis, z the
     # joint axis (tangential), so that a positive theta opens the finger (Table 5, Figure 7).
-    phalanx_length, phalanx_radius = float(gripper["phalanx_length"]), float(gripper["phalanx_radius"])
-    phalanx_mass = float(gripper["phalanx_mass"])
-    phalanx_axial, phalanx_transverse, _ = (float(v) for v in gripper["phalanx_inertia"])
-    phalanx_centre = homogeneous(np.eye(3), [0.5 * phalanx_length, 0.0, 0.0])
-    phalanx_volume = math.pi * phalanx_radius**2 * phalanx_length
-    along_x_visual = homogeneous(_rotation_y(0.5 * math.pi), [0, 0, 0])  # URDF cylinders lie along z
-    finger_limits = [float(v) for v in gripper["position_limit"]]
-    for finger, angle in zip(FINGERS, gripper["finger_angles"], strict=True):
-        angle = float(angle)
-        base = f"{finger}_base"
+    length, radius = gripper.phalanx_length, gripper.phalanx_radius
+    phalanx_axial, phalanx_transverse, _ = gripper.phalanx_inertia
+    phalanx_centre = homogeneous(np.eye(3), [0.5 * length, 0.0, 0.0])
+    phalanx_volume = math.pi * radius**2 * length
+    along_x = homogeneous(rotation_y(0.5 * math.pi), [0, 0, 0])  # URDF cylinders lie along z
+    for finger, angle in zip(FINGERS, gripper.finger_angles, strict=True):
+        base = contract.finger_base_frame(finger)
         writer.fixed(
             base,
-            "palm",
-            homogeneous(rotation_x(angle), [0.0, hand_radius * math.cos(angle), hand_radius * math.sin(angle)]),
+            contract.PALM,
+            homogeneous(
+                rotation_x(angle), [0.0, gripper.hand_radius * math.cos(angle), gripper.hand_radius * math.sin(angle)]
+            ),
         )
         parent, origin = base, np.eye(4)
         for phalanx in (1, 2):
             link_name = f"{finger}_link_{phalanx}"
             writer.link(
                 link_name,
-                mass=phalanx_mass,
+                mass=gripper.phalanx_mass,
                 com=phalanx_centre,
                 inertia_diagonal=(phalanx_axial, phalanx_transverse, phalanx_transverse),
-                visual=cylinder_visual(phalanx_radius, phalanx_length, phalanx_centre @ along_x_visual),
+                shapes=[cylinder(radius, length, phalanx_centre @ along_x)],
             )
-            limit = finger_limits[phalanx - 1]
+            limit = gripper.position_limit[phalanx - 1]
             writer.joint(
                 f"{finger}_joint_{phalanx}",
                 "revolute",
                 parent,
                 link_name,
                 origin,
-                limit=(-limit, limit, float(gripper["effort_limit"]), 6.0),
-                damping=float(gripper["joint_damping"]),
+                limit=(-limit, limit, gripper.effort_limit, gripper.velocity_limit),
+                damping=gripper.joint_damping,
             )
             bodies.append(HydroBody(link_name, link_name, "phalanx", phalanx_centre, phalanx_volume))
-            parent, origin = link_name, homogeneous(np.eye(3), [phalanx_length, 0.0, 0.0])
-        writer.fixed(f"{finger}_distal", parent, origin)
+            parent, origin = link_name, homogeneous(np.eye(3), [length, 0.0, 0.0])
+        # D-H frame 9: the centre of the fingertip sphere (its mass is neglected, as in the paper).
         writer.fixed(
-            f"{finger}_tip",
-            f"{finger}_distal",
-            homogeneous(rotation_z(float(gripper["fingertip_frame_angle"])), [0.0, 0.0, 0.0]),
+            contract.distal_frame(finger), parent, origin, shapes=[sphere(gripper.fingertip_radius, np.eye(4))]
         )
-    return RobotDescription(
-        urdf=writer.text(), hydro_bodies=bodies, fingertip_radius=float(gripper["fingertip_radius"])
-    )
-
-
-def _rotation_y(angle: float) -> NDArray[np.float64]:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        writer.fixed(
+            contract.fingertip_frame(finger),
+            contract.distal_frame(finger),
+            homogeneous(rotation_z(gripper.fingertip_frame_angle), [0.0, 0.0, 0.0]),
+        )
+    return RobotDescription(urdf=writer.text(), hydro_bodies=bodies, fingertip_radius=gripper.fingertip_radius)

@@ -1,8 +1,10 @@
 """The I-AUV multibody model: a typed facade over the compiled core (iauv_sim.physics._core).
 
-It turns the parameter files (config/iauv.yaml, config/object.yaml) and the physics options of a
-scenario into the core's parameters, checks the derived coefficients against their formulas, and
-exposes the state, the commands and everything that sensors and ground truth need. No rclpy.
+It turns the robot and object parameters (config/iauv.yaml, iauv_common's config/object.yaml) and the
+physics options of a scenario into the core's parameters, checks the derived coefficients against
+their formulas, and exposes the state, the commands and everything that sensors and ground truth need.
+A model error (scenario.model_error) makes the simulated robot differ from its description, which is
+what the stack is told on robot_description. No rclpy.
 
 Conventions: world is z up (REP-103); the vehicle's and the object's twists are in their own body
 frames (FLU), linear part first; quaternions are (x, y, z, w).
@@ -11,19 +13,15 @@ frames (FLU), linear part first; quaternions are (x, y, z, w).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
+from iauv_common.contract import ACTUATED_JOINTS, DISTAL_FRAMES, FINGERTIP_FRAMES
+from iauv_common.object_model import ObjectModel
 from numpy.typing import NDArray
 
-from iauv_sim.description.urdf_builder import (
-    ACTUATED_JOINTS,
-    DISTAL_FRAMES,
-    FINGERTIP_FRAMES,
-    RobotDescription,
-    build_robot_description,
-)
+from iauv_sim.config import ModelError, Robot
+from iauv_sim.description.urdf_builder import RobotDescription, build_robot_description
 from iauv_sim.physics import _core
 from iauv_sim.physics import hydrodynamic_coefficients as coefficients
 
@@ -76,61 +74,7 @@ class Contact:
     sliding_velocity: Array
 
 
-@dataclass
-class ObjectDescription:
-    """The object to grasp (config/object.yaml)."""
-
-    radius: float
-    length: float
-    mass: float
-    density: float
-    marker_names: list[str] = field(default_factory=list)
-    marker_positions: Array = field(default_factory=lambda: np.zeros((0, 3)))
-    marker_normals: Array = field(default_factory=lambda: np.zeros((0, 3)))
-    marker_hues: list[int] = field(default_factory=list)
-    marker_radius: float = 0.005
-
-    @property
-    def volume(self) -> float:
-        return math.pi * self.radius**2 * self.length
-
-    @property
-    def inertia(self) -> Array:
-        """Principal inertia of a solid cylinder (axis z) about its centre [kg m^2]."""
-        axial = 0.5 * self.mass * self.radius**2
-        transverse = self.mass * (3.0 * self.radius**2 + self.length**2) / 12.0
-        return np.array([transverse, transverse, axial])
-
-
-def object_description(tree: dict[str, Any]) -> ObjectDescription:
-    """Parse and check the `object` mapping of config/object.yaml."""
-    if tree.get("shape", "cylinder") != "cylinder":
-        raise ValueError("the simulator's contact model handles cylindrical objects only")
-    markers = tree.get("markers", {})
-    names = [str(n) for n in markers.get("names", [])]
-    positions = np.asarray(markers.get("positions", []), dtype=float).reshape(-1, 3)
-    normals = np.asarray(markers.get("normals", []), dtype=float).reshape(-1, 3)
-    hues = [int(h) for h in markers.get("hues", [])]
-    if not (len(names) == len(positions) == len(normals) == len(hues)):
-        raise ValueError("object.markers: names, positions, normals and hues must have one entry per marker")
-    description = ObjectDescription(
-        radius=float(tree["radius"]),
-        length=float(tree["length"]),
-        mass=float(tree["mass"]),
-        density=float(tree["density"]),
-        marker_names=names,
-        marker_positions=positions,
-        marker_normals=normals,
-        marker_hues=hues,
-        marker_radius=float(markers.get("radius", 0.005)),
-    )
-    expected = description.density * description.volume
-    if not math.isclose(description.mass, expected, rel_tol=1e-3):
-        raise ValueError(f"object.mass {description.mass} kg does not match density x volume = {expected:.4f} kg")
-    return description
-
-
-def _close(name: str, actual: Any, expected: Array, rel: float = 1e-5) -> None:
+def _close(name: str, actual: list[float], expected: Array, rel: float = 1e-5) -> None:
     actual = np.asarray(actual, dtype=float)
     if actual.shape != expected.shape or not np.allclose(actual, expected, rtol=rel, atol=1e-12):
         raise ValueError(
@@ -139,71 +83,94 @@ def _close(name: str, actual: Any, expected: Array, rel: float = 1e-5) -> None:
         )
 
 
-def cylinder_geometry(robot: dict[str, Any]) -> dict[str, tuple[float, float]]:
+def cylinder_geometry(robot: Robot) -> dict[str, tuple[float, float]]:
     """(radius, length) of each cylindrical body kind, from the robot parameters."""
-    arm, gripper = robot["arm"], robot["gripper"]
+    arm, gripper = robot.arm, robot.gripper
     return {
-        "arm_link": (float(arm["link_radius"]), float(arm["link_length"])),
-        "housing": (float(arm["housing_radius"]), float(arm["housing_length"])),
-        "tube": (float(arm["tube_outer_radius"]), float(arm["dh_d"][6])),
-        "hand": (float(gripper["hand_radius"]), float(gripper["hand_length"])),
-        "phalanx": (float(gripper["phalanx_radius"]), float(gripper["phalanx_length"])),
+        "arm_link": (arm.link_radius, arm.link_length),
+        "housing": (arm.housing_radius, arm.housing_length),
+        "tube": (arm.tube_outer_radius, arm.dh_d[6]),
+        "hand": (gripper.hand_radius, gripper.hand_length),
+        "phalanx": (gripper.phalanx_radius, gripper.phalanx_length),
     }
 
 
-def check_hydrodynamic_coefficients(robot: dict[str, Any]) -> None:
+def check_hydrodynamic_coefficients(robot: Robot) -> None:
     """Recompute every derived coefficient of config/iauv.yaml from its formula; raise if one differs."""
-    rho = float(robot["water_density"])
-    vehicle = robot["vehicle"]
-    length, breadth, height, mass = (float(vehicle[k]) for k in ("length", "breadth", "height", "mass"))
+    rho = robot.water_density
+    vehicle = robot.vehicle
+    length, breadth, height, mass = vehicle.length, vehicle.breadth, vehicle.height, vehicle.mass
     _close(
         "robot.vehicle.inertia",
-        vehicle["inertia"],
+        vehicle.inertia,
         mass / 12.0 * np.array([breadth**2 + height**2, length**2 + height**2, length**2 + breadth**2]),
     )
     _close(
         "robot.vehicle.added_mass",
-        vehicle["added_mass"],
+        vehicle.added_mass,
         coefficients.ellipsoid_added_mass(length / 2, breadth / 2, height / 2, rho),
     )
-    quadratic = coefficients.box_quadratic_damping(length, breadth, height, rho, *vehicle["drag_coefficients"])
-    _close("robot.vehicle.quadratic_damping", vehicle["quadratic_damping"], quadratic)
+    quadratic = coefficients.box_quadratic_damping(length, breadth, height, rho, *vehicle.drag_coefficients)
+    _close("robot.vehicle.quadratic_damping", vehicle.quadratic_damping, quadratic)
     _close(
         "robot.vehicle.linear_damping",
-        vehicle["linear_damping"],
-        coefficients.linearised_damping(quadratic, float(vehicle["reference_speed"])),
+        vehicle.linear_damping,
+        coefficients.linearised_damping(quadratic, vehicle.reference_speed),
     )
-    hydro = robot["hydrodynamics"]
-    reference = float(hydro["reference_speed"])
+    hydro = robot.hydrodynamics
+    reference = hydro.reference_speed
     for kind, (radius, body_length) in cylinder_geometry(robot).items():
-        block = hydro[kind]
+        block = getattr(hydro, kind)
         _close(
             f"robot.hydrodynamics.{kind}.added_mass",
-            block["added_mass"],
+            block.added_mass,
             coefficients.cylinder_added_mass(radius, body_length, rho),
         )
         quadratic = coefficients.cylinder_quadratic_damping(
-            radius,
-            body_length,
-            rho,
-            float(hydro["cross_flow_drag_coefficient"]),
-            float(hydro["axial_drag_coefficient"]),
+            radius, body_length, rho, hydro.cross_flow_drag_coefficient, hydro.axial_drag_coefficient
         )
-        _close(f"robot.hydrodynamics.{kind}.quadratic_damping", block["quadratic_damping"], quadratic)
+        _close(f"robot.hydrodynamics.{kind}.quadratic_damping", block.quadratic_damping, quadratic)
         roll = coefficients.cylinder_roll_skin_friction(radius, body_length, rho, reference)
         _close(
             f"robot.hydrodynamics.{kind}.linear_damping",
-            block["linear_damping"],
+            block.linear_damping,
             coefficients.linearised_damping(quadratic, reference, roll),
         )
 
 
-def _coefficients_of(robot: dict[str, Any], kind: str) -> dict[str, Any]:
-    return robot["vehicle"] if kind == "vehicle" else robot["hydrodynamics"][kind]
+def with_model_error(robot: Robot, error: ModelError) -> Robot:
+    """The robot as simulated when it is not its model: masses and inertias times error.mass (the
+    displaced volumes, hence the buoyancy, unchanged), damping times error.damping, added masses times
+    error.added_mass."""
+    if error.mass == error.damping == error.added_mass == 1.0:
+        return robot
+    m, d, a = error.mass, error.damping, error.added_mass
+    tree = robot.model_dump()
+    vehicle, arm, gripper = tree["vehicle"], tree["arm"], tree["gripper"]
+    vehicle["mass"] *= m
+    vehicle["buoyancy_ratio"] /= m  # the same volume displaces the same water
+    vehicle["inertia"] = [v * m for v in vehicle["inertia"]]
+    arm["link_mass"] *= m
+    arm["link_inertia"] = [v * m for v in arm["link_inertia"]]
+    arm["housing_mass"] *= m
+    arm["tube_density"] *= m
+    for key in ("hand", "phalanx"):
+        gripper[f"{key}_mass"] *= m
+        gripper[f"{key}_inertia"] = [v * m for v in gripper[f"{key}_inertia"]]
+    blocks = [vehicle, *(tree["hydrodynamics"][k] for k in cylinder_geometry(robot))]
+    for block in blocks:
+        block["linear_damping"] = [v * d for v in block["linear_damping"]]
+        block["quadratic_damping"] = [v * d for v in block["quadratic_damping"]]
+        block["added_mass"] = [v * a for v in block["added_mass"]]
+    return Robot.model_validate(tree)
+
+
+def _coefficients_of(robot: Robot, kind: str) -> object:
+    return robot.vehicle if kind == "vehicle" else getattr(robot.hydrodynamics, kind)
 
 
 def build_core_parameters(
-    robot: dict[str, Any], obj: ObjectDescription, options: PhysicsOptions, description: RobotDescription
+    robot: Robot, obj: ObjectModel, options: PhysicsOptions, description: RobotDescription
 ) -> _core.ModelParameters:
     """The compiled core's parameters from the robot and object descriptions and the physics options."""
     parameters = _core.ModelParameters()
@@ -220,9 +187,9 @@ def build_core_parameters(
         hydro.name = body.name
         hydro.link = body.link
         hydro.origin = body.origin
-        hydro.added_mass = np.asarray(block["added_mass"], dtype=float)
-        hydro.linear_damping = np.asarray(block["linear_damping"], dtype=float)
-        hydro.quadratic_damping = np.asarray(block["quadratic_damping"], dtype=float)
+        hydro.added_mass = np.asarray(block.added_mass, dtype=float)
+        hydro.linear_damping = np.asarray(block.linear_damping, dtype=float)
+        hydro.quadratic_damping = np.asarray(block.quadratic_damping, dtype=float)
         hydro.volume = body.volume
         bodies.append(hydro)
     parameters.hydro_bodies = bodies
@@ -236,36 +203,30 @@ def build_core_parameters(
     core_object.volume = obj.volume
     parameters.object = core_object
 
-    thrusters = robot["thrusters"]
+    thrusters = robot.thrusters
     actuators = _core.ActuatorParameters()
-    actuators.thruster_positions = list(np.asarray(thrusters["positions"], dtype=float).reshape(-1, 3))
-    actuators.thruster_directions = list(np.asarray(thrusters["directions"], dtype=float).reshape(-1, 3))
-    actuators.max_thrust = float(thrusters["max_thrust"])
-    actuators.thrust_rate_limit = float(thrusters["thrust_rate_limit"])
-    arm, gripper = robot["arm"], robot["gripper"]
+    actuators.thruster_positions = list(np.asarray(thrusters.positions, dtype=float).reshape(-1, 3))
+    actuators.thruster_directions = list(np.asarray(thrusters.directions, dtype=float).reshape(-1, 3))
+    actuators.max_thrust = thrusters.max_thrust
+    actuators.thrust_rate_limit = thrusters.thrust_rate_limit
+    arm, gripper = robot.arm, robot.gripper
     n_fingers = len(FINGERTIP_FRAMES) * 2 if manipulator else 0
     n_arm = 7 if manipulator else 0
-    actuators.effort_limit = np.array(
-        [float(v) for v in arm["effort_limit"]][:n_arm] + [float(gripper["effort_limit"])] * n_fingers
-    )
-    actuators.effort_rate_limit = np.array(
-        [float(v) for v in arm["effort_rate_limit"]][:n_arm] + [float(gripper["effort_rate_limit"])] * n_fingers
-    )
-    actuators.joint_damping = np.array(
-        [float(arm["joint_damping"])] * n_arm + [float(gripper["joint_damping"])] * n_fingers
-    )
-    actuators.armature = np.array([float(arm["armature"])] * n_arm + [float(gripper["armature"])] * n_fingers)
-    actuators.stop_stiffness = np.array(
-        [float(arm["stop_stiffness"])] * n_arm + [float(gripper["stop_stiffness"])] * n_fingers
-    )
-    actuators.stop_damping = np.array(
-        [float(arm["stop_damping"])] * n_arm + [float(gripper["stop_damping"])] * n_fingers
-    )
+
+    def per_joint(arm_values: list[float], finger_value: float) -> np.ndarray:
+        return np.array(list(arm_values)[:n_arm] + [finger_value] * n_fingers)
+
+    actuators.effort_limit = per_joint(arm.effort_limit, gripper.effort_limit)
+    actuators.effort_rate_limit = per_joint(arm.effort_rate_limit, gripper.effort_rate_limit)
+    actuators.joint_damping = per_joint([arm.joint_damping] * 7, gripper.joint_damping)
+    actuators.armature = per_joint([arm.armature] * 7, gripper.armature)
+    actuators.stop_stiffness = per_joint([arm.stop_stiffness] * 7, gripper.stop_stiffness)
+    actuators.stop_damping = per_joint([arm.stop_damping] * 7, gripper.stop_damping)
     parameters.actuators = actuators
 
     environment = _core.EnvironmentParameters()
-    environment.water_density = float(robot["water_density"])
-    environment.gravity = float(robot["gravity"])
+    environment.water_density = robot.water_density
+    environment.gravity = robot.gravity
     environment.gravity_enabled = options.gravity
     environment.buoyancy_enabled = options.buoyancy
     environment.hydrodynamics_enabled = options.hydrodynamics
@@ -278,8 +239,8 @@ def build_core_parameters(
     parameters.environment = environment
 
     contact = _core.ContactParameters()
-    for key, value in robot["contact"].items():
-        setattr(contact, key, int(value) if key == "floor_rim_points" else float(value))
+    for key, value in robot.contact.model_dump().items():
+        setattr(contact, key, value)
     parameters.contact = contact
 
     integrator = _core.IntegratorParameters()
@@ -289,25 +250,37 @@ def build_core_parameters(
     return parameters
 
 
+@dataclass(frozen=True)
+class Evaluation:
+    """What one evaluation of the dynamics at the current state gives."""
+
+    contacts: list[Contact]
+    fingertip_wrenches: Array  # rows [f, tau] of each fingertip in its finger_N_tip frame [N, N m]
+    vehicle_linear_acceleration: Array  # classical acceleration of the CG in base_link [m/s^2]
+    vehicle_angular_acceleration: Array  # base_link [rad/s^2]
+
+
 class IAUVModel:
     """The whole I-AUV (vehicle, arm, gripper), the object and the sea floor, stepped in time.
 
     Args:
-        robot: the `robot` mapping of config/iauv.yaml.
-        obj: the object's description.
+        robot: the robot's parameters (its description, published on robot_description).
+        obj: the object.
         options: environment and solver settings.
         manipulator: False for the vehicle alone.
         check_coefficients: False skips the check of the derived coefficients against their formulas
             (for experiments that change a coefficient on purpose, such as turning damping off).
+        model_error: how the simulated robot differs from its description (None: not at all).
     """
 
     def __init__(
         self,
-        robot: dict[str, Any],
-        obj: ObjectDescription,
+        robot: Robot,
+        obj: ObjectModel,
         options: PhysicsOptions,
         manipulator: bool = True,
         check_coefficients: bool = True,
+        model_error: ModelError | None = None,
     ) -> None:
         if check_coefficients:
             check_hydrodynamic_coefficients(robot)
@@ -317,10 +290,13 @@ class IAUVModel:
         self.object = obj
         self.options = options
         self.description = build_robot_description(robot, manipulator=manipulator)
-        self.core_parameters = build_core_parameters(robot, obj, options, self.description)
+        simulated = with_model_error(robot, model_error) if model_error is not None else robot
+        simulated_description = (
+            self.description if simulated is robot else build_robot_description(simulated, manipulator=manipulator)
+        )
+        self.core_parameters = build_core_parameters(simulated, obj, options, simulated_description)
         self.core = _core.Multibody(self.core_parameters)
         self.joint_names: list[str] = list(ACTUATED_JOINTS) if manipulator else []
-        self.fingertip_frames: list[str] = list(FINGERTIP_FRAMES) if manipulator else []
 
     # -- time ------------------------------------------------------------------------------------
     @property
@@ -391,8 +367,11 @@ class IAUVModel:
         return self.core.applied_effort()
 
     # -- outputs ---------------------------------------------------------------------------------
-    def contacts(self) -> list[Contact]:
-        return [
+    def evaluation(self) -> Evaluation:
+        """Contacts, fingertip wrenches and the vehicle's acceleration at the current state, from one
+        evaluation of the dynamics."""
+        e = self.core.evaluation()
+        contacts = [
             Contact(
                 c.kind,
                 c.body_a,
@@ -406,8 +385,14 @@ class IAUVModel:
                 c.force,
                 c.sliding_velocity,
             )
-            for c in self.core.contacts()
+            for c in e.contacts
         ]
+        v = self.core.v()
+        dv = e.acceleration
+        return Evaluation(contacts, e.fingertip_wrenches, dv[:3] + np.cross(v[3:6], v[:3]), dv[3:6].copy())
+
+    def contacts(self) -> list[Contact]:
+        return self.evaluation().contacts
 
     def fingertip_wrenches(self) -> Array:
         """Contact force and moment on each fingertip in its finger_N_tip frame, rows [f, tau]."""

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import cv2
 import numpy as np
+from iauv_common.object_model import MarkerLayout
 from numpy.typing import NDArray
+
+from iauv_sim.config import BACKGROUND_SCALE, Camera
 
 Array = NDArray[np.float64]
 SUBPIXEL_BITS = 4  # OpenCV fixed-point drawing: 1/16 px
@@ -24,69 +26,13 @@ RIM_POINTS = 64
 MARKER_POINTS = 32
 NEAR = 0.01  # [m] nearest drawable depth
 LIGHT = np.array([0.3, -0.2, 1.0]) / np.linalg.norm([0.3, -0.2, 1.0])  # sunlight from above, world
-BACKGROUND_SCALE = 4  # the water and floor are shaded at 1/4 resolution and upscaled
 
 
-@dataclass(frozen=True)
-class CameraConfig:
-    rate: float  # [Hz]
-    width: int  # [px]
-    height: int  # [px]
-    horizontal_fov: float  # [rad]
-    pixel_noise_sigma: float  # [grey levels]
-    attenuation: bool
-    attenuation_coefficients: tuple[float, float, float]  # [1/m] r, g, b
-    water_colour: tuple[int, int, int]
-
-    @property
-    def focal_length(self) -> float:
-        """fx = fy [px] of the ideal pinhole."""
-        return 0.5 * self.width / math.tan(0.5 * self.horizontal_fov)
-
-    @property
-    def principal_point(self) -> tuple[float, float]:
-        """(cx, cy) [px]: the image centre, pixel centres at integer coordinates."""
-        return 0.5 * (self.width - 1), 0.5 * (self.height - 1)
-
-    def intrinsics(self) -> Array:
-        f = self.focal_length
-        cx, cy = self.principal_point
-        return np.array([[f, 0.0, cx], [0.0, f, cy], [0.0, 0.0, 1.0]])
-
-
-def parse_camera_config(camera: dict[str, Any]) -> CameraConfig:
-    width, height = int(camera["width"]), int(camera["height"])
-    fov = float(camera["horizontal_fov"])
-    if width < 16 or height < 16 or width % BACKGROUND_SCALE or height % BACKGROUND_SCALE:
-        raise ValueError(f"sensors.camera width and height must be multiples of {BACKGROUND_SCALE}, at least 16")
-    if not 0.1 < fov < 3.0:
-        raise ValueError("sensors.camera.horizontal_fov must be in (0.1, 3.0) rad")
-    if float(camera["pixel_noise_sigma"]) < 0.0:
-        raise ValueError("sensors.camera.pixel_noise_sigma must be >= 0")
-    coefficients = tuple(float(v) for v in camera["attenuation_coefficients"])
-    water = tuple(int(v) for v in camera["water_colour"])
-    if len(coefficients) != 3 or len(water) != 3 or min(coefficients) < 0.0:
-        raise ValueError("sensors.camera attenuation_coefficients and water_colour need three values")
-    return CameraConfig(
-        float(camera["rate"]),
-        width,
-        height,
-        fov,
-        float(camera["pixel_noise_sigma"]),
-        bool(camera["attenuation"]),
-        coefficients,
-        water,
-    )
-
-
-@dataclass(frozen=True)
-class MarkerLayout:
-    """Markers on the object: centres and outward normals in the object frame, hues (OpenCV 0-179)."""
-
-    positions: Array  # (n, 3) [m]
-    normals: Array  # (n, 3)
-    hues: list[int]
-    radius: float  # [m]
+def intrinsics(config: Camera) -> Array:
+    """K of the ideal pinhole [px]."""
+    f = config.focal_length
+    cx, cy = config.principal_point
+    return np.array([[f, 0.0, cx], [0.0, f, cy], [0.0, 0.0, 1.0]])
 
 
 @dataclass(frozen=True)
@@ -113,10 +59,10 @@ def marker_colour(hue: int) -> tuple[int, int, int]:
 class CameraRenderer:
     """Renders rgb8 images of a Scene for one camera configuration."""
 
-    def __init__(self, config: CameraConfig, markers: MarkerLayout) -> None:
+    def __init__(self, config: Camera, markers: MarkerLayout) -> None:
         self.config = config
         self.markers = markers
-        self.k = config.intrinsics()
+        self.k = intrinsics(config)
         small_w, small_h = config.width // BACKGROUND_SCALE, config.height // BACKGROUND_SCALE
         # Rays of the low-resolution background through the centres of its pixels, camera frame.
         scale = BACKGROUND_SCALE
@@ -226,7 +172,7 @@ class CameraRenderer:
         rotation, centre = pose[:3, :3], pose[:3, 3]
         camera_origin = scene.camera_pose[:3, 3]
         m = self.markers
-        for position, normal, colour in zip(m.positions, m.normals, self.marker_colours, strict=True):
+        for position, normal, colour in zip(m.position_array, m.normal_array, self.marker_colours, strict=True):
             world = centre + rotation @ position
             world_normal = rotation @ normal
             if float(world_normal @ (camera_origin - world)) <= 0.0:

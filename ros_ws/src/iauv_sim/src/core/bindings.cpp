@@ -153,6 +153,12 @@ PYBIND11_MODULE(_core, m) {
   m.def("integrator_order", [](const std::string& scheme) { return butcher_tableau(scheme).order; },
         py::arg("scheme"));
 
+  py::class_<Evaluation>(m, "Evaluation")
+      .def_readonly("acceleration", &Evaluation::acceleration)
+      .def_readonly("object_acceleration", &Evaluation::object_acceleration)
+      .def_readonly("contacts", &Evaluation::contacts)
+      .def_readonly("fingertip_wrenches", &Evaluation::fingertip_wrenches);
+
   py::class_<Multibody>(m, "Multibody")
       .def(py::init<const ModelParameters&>(), py::arg("parameters"))
       .def_property_readonly("nq", &Multibody::nq)
@@ -179,8 +185,10 @@ PYBIND11_MODULE(_core, m) {
       .def("object_acceleration", &Multibody::object_acceleration)
       .def("mass_matrix", &Multibody::mass_matrix)
       .def("contacts", &Multibody::contacts)
+      .def("evaluation", &Multibody::evaluation)
       .def("fingertip_wrenches", &Multibody::fingertip_wrenches)
       .def("frame_placement", &Multibody::frame_placement, py::arg("frame"))
+      .def("frame_placements", &Multibody::frame_placements, py::arg("frames"))
       .def("frame_velocity", &Multibody::frame_velocity, py::arg("frame"))
       .def("kinetic_energy", &Multibody::kinetic_energy);
 }

@@ -2,8 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace iauv {
+
+void require_in_range(const std::string& name, double value, double lower, double upper, bool lower_open) {
+  const bool below = lower_open ? !(value > lower) : !(value >= lower);
+  if (!std::isfinite(value) || below || value > upper) {
+    throw std::invalid_argument(name + " must be finite and in " + (lower_open ? "(" : "[") + std::to_string(lower) +
+                                ", " + std::to_string(upper) + "] (got " + std::to_string(value) + ")");
+  }
+}
+
+void validate_contact_parameters(const ContactParameters& p) {
+  const double inf = std::numeric_limits<double>::infinity();
+  require_in_range("contact.stiffness", p.stiffness, 0.0, inf, true);
+  require_in_range("contact.damping", p.damping, 0.0, inf);
+  require_in_range("contact.static_friction", p.static_friction, 0.0, inf);
+  require_in_range("contact.kinetic_friction", p.kinetic_friction, 0.0, inf);
+  require_in_range("contact.friction_curve", p.friction_curve, 0.0, inf);
+  require_in_range("contact.bristle_stiffness", p.bristle_stiffness, 0.0, inf, true);
+  require_in_range("contact.bristle_damping", p.bristle_damping, 0.0, inf);
+  require_in_range("contact.minimum_friction_force", p.minimum_friction_force, 0.0, inf, true);
+  require_in_range("contact.bristle_release_time", p.bristle_release_time, 0.0, inf, true);
+  require_in_range("contact.maximum_bristle_rate", p.maximum_bristle_rate, 0.0, inf, true);
+  require_in_range("contact.bristle_damping_velocity", p.bristle_damping_velocity, 0.0, inf, true);
+  if (p.floor_rim_points < 3) throw std::invalid_argument("contact.floor_rim_points must be at least 3");
+}
 
 ContactGeometry fingertip_cylinder_geometry(const Vector3& o9, const Vector3& x9, const Vector3& c_m,
                                             const Matrix3& r_c_rotation, double r_c, double half_length,

@@ -8,9 +8,17 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace iauv {
+
+// The value of a physical parameter nobody set: the model refuses it at construction.
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+// Throws std::invalid_argument("<name> must be ... (got <value>)") unless lower <= value (< or <= upper).
+void require_in_range(const std::string& name, double value, double lower, double upper, bool lower_open = false);
 
 using Vector3 = Eigen::Vector3d;
 using Matrix3 = Eigen::Matrix3d;
@@ -24,20 +32,25 @@ enum class ContactKind : int {
   kFloorSphere = 5,  // fingertip on the floor
 };
 
+// Every value comes from the robot's parameters (config/iauv.yaml, "contact"); none has a default, and
+// the model refuses a value that is not finite and in range (validate_contact_parameters).
 struct ContactParameters {
-  double stiffness = 1e4;        // k_n [N/m], Table 6
-  double damping = 100.0;        // c_n [N s/m], Table 6
-  double static_friction = 0.5;  // mu_s, Table 6
-  double kinetic_friction = 0.3; // mu_k, Table 6
-  double friction_curve = 5.0;   // k [s/m], Table 6
-  double bristle_stiffness = 1e4;     // sigma_0 [N/m]
-  double bristle_damping = 28.0;      // sigma_1 [N s/m]
-  double minimum_friction_force = 0.2;  // g_min [N]
-  double bristle_release_time = 0.002;  // [s]
-  double maximum_bristle_rate = 2000.0;  // bound on sigma0 |s| / g [1/s] (explicit stability)
-  double bristle_damping_velocity = 0.01;  // v_d of sigma1(v) = sigma1 exp(-(v/v_d)^2) [m/s]
-  int floor_rim_points = 16;
+  double stiffness = kUnset;        // k_n [N/m], Table 6
+  double damping = kUnset;          // c_n [N s/m], Table 6
+  double static_friction = kUnset;  // mu_s, Table 6
+  double kinetic_friction = kUnset; // mu_k, Table 6
+  double friction_curve = kUnset;   // k [s/m], Table 6
+  double bristle_stiffness = kUnset;       // sigma_0 [N/m]
+  double bristle_damping = kUnset;         // sigma_1 [N s/m]
+  double minimum_friction_force = kUnset;  // g_min [N]
+  double bristle_release_time = kUnset;    // [s]
+  double maximum_bristle_rate = kUnset;    // bound on sigma0 |s| / g [1/s] (explicit stability)
+  double bristle_damping_velocity = kUnset;  // v_d of sigma1(v) = sigma1 exp(-(v/v_d)^2) [m/s]
+  int floor_rim_points = 0;
 };
+
+// Throws std::invalid_argument naming the first parameter that is unset, not finite or out of range.
+void validate_contact_parameters(const ContactParameters& p);
 
 // Where two bodies touch, before forces: all vectors in the world frame.
 struct ContactGeometry {

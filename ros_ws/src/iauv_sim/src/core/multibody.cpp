@@ -10,6 +10,7 @@
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
+#include <limits>
 #include <pinocchio/parsers/urdf.hpp>
 #include <stdexcept>
 
@@ -71,13 +72,6 @@ struct Fingertip {
   SE3 sensor = SE3::Identity();  // joint frame -> sensor frame (finger_N_tip)
 };
 
-struct Evaluation {
-  VectorX acceleration;
-  Vector6 object_acceleration = Vector6::Zero();
-  std::vector<ContactReport> contacts;
-  Eigen::MatrixXd fingertip_wrenches;
-};
-
 struct Multibody::Impl {
   ModelParameters parameters;
   pin::Model model;
@@ -105,7 +99,31 @@ struct Multibody::Impl {
   VectorX stage_state, zero_nv, q_unit, object_q_unit, tau, row, velocity, acceleration;
   Vector6 zero6 = Vector6::Zero();
 
+  static void validate(const ModelParameters& p) {
+    const double inf = std::numeric_limits<double>::infinity();
+    validate_contact_parameters(p.contact);
+    require_in_range("water_density", p.environment.water_density, 0.0, inf, true);
+    require_in_range("gravity", p.environment.gravity, 0.0, inf, true);
+    require_in_range("floor_z", p.environment.floor_z, -inf, inf);
+    require_in_range("current_period", p.environment.current_period, 0.0, inf);
+    require_in_range("integration step", p.integrator.step, 0.0, 0.01, true);
+    require_in_range("max_thrust", p.actuators.max_thrust, 0.0, inf, true);
+    require_in_range("thrust_rate_limit", p.actuators.thrust_rate_limit, 0.0, inf, true);
+    if (!p.fingertip_frames.empty()) require_in_range("fingertip_radius", p.fingertip_radius, 0.0, inf, true);
+    if (p.object.enabled) {
+      require_in_range("object radius", p.object.radius, 0.0, inf, true);
+      require_in_range("object half length", p.object.half_length, 0.0, inf);
+      require_in_range("object mass", p.object.mass, 0.0, inf, true);
+      require_in_range("object volume", p.object.volume, 0.0, inf);
+      for (int k = 0; k < 3; ++k) require_in_range("object inertia", p.object.inertia[k], 0.0, inf, true);
+    }
+    if (!p.environment.current.allFinite() || !p.environment.current_amplitude.allFinite()) {
+      throw std::invalid_argument("the current must be finite");
+    }
+  }
+
   explicit Impl(const ModelParameters& p) : parameters(p) {
+    validate(p);
     pin::urdf::buildModelFromXML(p.urdf, pin::JointModelFreeFlyer(), model);
     const double g = p.environment.gravity_enabled ? p.environment.gravity : 0.0;
     model.gravity.linear(Vector3(0.0, 0.0, -g));
@@ -606,6 +624,7 @@ Eigen::MatrixXd Multibody::mass_matrix() {
 }
 
 std::vector<ContactReport> Multibody::contacts() { return impl_->evaluate_now().contacts; }
+Evaluation Multibody::evaluation() { return impl_->evaluate_now(); }
 Eigen::MatrixXd Multibody::fingertip_wrenches() { return impl_->evaluate_now().fingertip_wrenches; }
 
 Eigen::Matrix4d Multibody::frame_placement(const std::string& frame) {
@@ -619,6 +638,26 @@ Eigen::Matrix4d Multibody::frame_placement(const std::string& frame) {
   normalise_quaternion(q_now, 0);
   pin::forwardKinematics(m.model, m.data, q_now);
   return to_matrix(pin::updateFramePlacement(m.model, m.data, m.model.getFrameId(frame)));
+}
+
+std::vector<Eigen::Matrix4d> Multibody::frame_placements(const std::vector<std::string>& frames) {
+  Impl& m = *impl_;
+  VectorX q_now = m.x.segment(m.iq, m.nq);
+  normalise_quaternion(q_now, 0);
+  pin::framesForwardKinematics(m.model, m.data, q_now);
+  std::vector<Eigen::Matrix4d> placements;
+  placements.reserve(frames.size());
+  for (const std::string& frame : frames) {
+    if (frame == "object") {
+      VectorX object = m.x.segment<7>(m.ioq);
+      placements.push_back(to_matrix(SE3(rotation_of(object, 0), object.head<3>())));
+    } else if (m.model.existFrame(frame)) {
+      placements.push_back(to_matrix(m.data.oMf[m.model.getFrameId(frame)]));
+    } else {
+      throw std::invalid_argument("unknown frame '" + frame + "'");
+    }
+  }
+  return placements;
 }
 
 Eigen::Matrix<double, 6, 1> Multibody::frame_velocity(const std::string& frame) {

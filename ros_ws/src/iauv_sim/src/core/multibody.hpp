@@ -32,20 +32,23 @@ struct HydroBodyParameters {
   double volume = 0.0;                          // displaced volume [m^3]; buoyancy acts at the origin
 };
 
+// The physical values of these structs come from the parameter files (config/iauv.yaml, object.yaml,
+// scenario.yaml) through iauv_sim.physics.model; none has a default, and the model refuses a value that is
+// unset, not finite or out of range when it is built.
 struct ObjectParameters {
   bool enabled = true;
-  double radius = 0.025;       // Table 8
-  double half_length = 0.03;   // Table 8 (length 6 cm)
-  double mass = 0.926;         // Table 8
-  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // principal, about the centre [kg m^2]
-  double volume = 0.0;         // [m^3]
+  double radius = kUnset;       // Table 8 [m]
+  double half_length = kUnset;  // Table 8 [m]
+  double mass = kUnset;         // Table 8 [kg]
+  Eigen::Vector3d inertia = Eigen::Vector3d::Constant(kUnset);  // principal, about the centre [kg m^2]
+  double volume = kUnset;       // [m^3]
 };
 
 struct ActuatorParameters {
   std::vector<Eigen::Vector3d> thruster_positions;   // P_mi in base_link [m] (eq 37)
   std::vector<Eigen::Vector3d> thruster_directions;  // V_i, unit (eq 37)
-  double max_thrust = 80.0;          // [N]
-  double thrust_rate_limit = 400.0;  // [N/s]
+  double max_thrust = kUnset;         // [N]
+  double thrust_rate_limit = kUnset;  // [N/s]
   VectorX effort_limit;              // per actuated joint [N m]
   VectorX effort_rate_limit;         // [N m/s]
   VectorX joint_damping;             // viscous friction [N m s/rad]
@@ -56,22 +59,22 @@ struct ActuatorParameters {
 };
 
 struct EnvironmentParameters {
-  double water_density = 1025.0;
-  double gravity = 9.81;
+  double water_density = kUnset;  // [kg/m^3]
+  double gravity = kUnset;        // [m/s^2]
   bool gravity_enabled = true;
   bool buoyancy_enabled = true;
   bool hydrodynamics_enabled = true;  // added mass, C_A, damping, Froude-Krylov
   bool added_mass_enabled = true;
   bool contacts_enabled = true;
-  double floor_z = -10.0;             // sea floor height in world [m]
+  double floor_z = kUnset;            // sea floor height in world [m]
   Eigen::Vector3d current = Eigen::Vector3d::Zero();            // v_c in world [m/s]
   Eigen::Vector3d current_amplitude = Eigen::Vector3d::Zero();  // sinusoidal part [m/s]
   double current_period = 0.0;                                  // [s], 0 = constant current
 };
 
 struct IntegratorParameters {
-  std::string scheme = "dormand_prince5";  // Table 7: ode5 (Dormand-Prince), fixed step
-  double step = 1e-4;                      // Table 7 [s]
+  std::string scheme;     // dormand_prince5 (Table 7: ode5), rk4, heun2 or euler
+  double step = kUnset;   // fixed step [s] (Table 7: 1e-4)
 };
 
 struct ModelParameters {
@@ -79,7 +82,7 @@ struct ModelParameters {
   std::vector<std::string> actuated_joints;   // order of the effort command
   std::vector<std::string> fingertip_frames;  // D-H frame 9 of each finger (sphere centres)
   std::vector<std::string> fingertip_sensor_frames;  // frames the fingertip wrenches are expressed in
-  double fingertip_radius = 0.0075;
+  double fingertip_radius = kUnset;  // [m]
   std::vector<HydroBodyParameters> hydro_bodies;
   ObjectParameters object;
   ActuatorParameters actuators;
@@ -101,6 +104,14 @@ struct ContactReport {
   Eigen::Vector3d tangential_force = Eigen::Vector3d::Zero();
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // on body a
   Eigen::Vector3d sliding_velocity = Eigen::Vector3d::Zero();
+};
+
+// Everything one evaluation of the dynamics at the current state gives.
+struct Evaluation {
+  VectorX acceleration;                            // robot dv/dt
+  Vector6 object_acceleration = Vector6::Zero();   // object dv/dt (object frame)
+  std::vector<ContactReport> contacts;             // active contacts
+  Eigen::MatrixXd fingertip_wrenches;              // rows: [f, tau] of each fingertip in its sensor frame
 };
 
 class Multibody {
@@ -143,8 +154,11 @@ class Multibody {
   VectorX object_acceleration();                // object dv/dt (object frame)
   Eigen::MatrixXd mass_matrix();                // M_RB + armature + sum J^T M_A J
   std::vector<ContactReport> contacts();        // active contacts
+  Evaluation evaluation();                      // contacts, fingertip wrenches and accelerations at once
   Eigen::MatrixXd fingertip_wrenches();         // rows: [f, tau] of each fingertip in its sensor frame
   Eigen::Matrix4d frame_placement(const std::string& frame);  // world placement of a model frame
+  // World placements of several frames ("object" included) from one forward kinematics.
+  std::vector<Eigen::Matrix4d> frame_placements(const std::vector<std::string>& frames);
   Eigen::Matrix<double, 6, 1> frame_velocity(const std::string& frame);  // [v, w] in world axes
   double kinetic_energy();                      // 1/2 v^T (M_RB + armature + M_A) v, robot only
 

@@ -1,0 +1,10 @@
+# What every node of the stack declares beside its own parameters (iauv_common.ros.stack_node).
+/**:
+  ros__parameters:
+    # How the node answers ticks (docs/interfaces.md, "Stepping"): auto follows simulator/info (and
+    # answers as in lockstep while a simulator of contract version 1 says nothing).
+    stepping: auto
+    # Realtime: a tick whose inputs are not all in this long after its joint_states is answered with the
+    # newest inputs there are (a late command is a lost command on a free-running simulator). 6 ms of
+    # the 10 ms period leave the command 4 ms to reach the simulator before its next step.
+    answer_deadline: 0.006

@@ -1,0 +1,61 @@
+"""A node container: several nodes in one process and one executor, as a ROS 2 component container
+hosts components (`scripts/iauv run iauv_common container MODULE:CLASS ... [--ros-args ...]`).
+
+The nodes share the process's ROS arguments: a namespace remap applies to all of them, and a
+--params-file entry applies to the node whose fully qualified name it carries. Messages between them
+still go through the middleware (rclpy has no intra-process transport), but in one participant and
+without a process switch; docs/architecture.md gives the measured difference.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from collections.abc import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.utilities import remove_ros_args
+
+from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.spinning import report_configuration_error
+from iauv_common.validation import ConfigurationError
+
+
+def node_factory(spec: str) -> Callable[[], Node]:
+    """The node class named `package.module:Class`."""
+    module, _, name = spec.partition(":")
+    if not module or not name:
+        raise ValueError(f"{spec!r}: expected package.module:Class")
+    return getattr(importlib.import_module(module), name)
+
+
+def main(args: list[str] | None = None) -> None:
+    argv = list(sys.argv if args is None else args)
+    specs = remove_ros_args(argv)[1:]
+    if not specs:
+        print("usage: container package.module:Class ... [--ros-args ...]", file=sys.stderr)
+        raise SystemExit(2)
+    try:
+        factories = [node_factory(spec) for spec in specs]
+    except (ValueError, ImportError, AttributeError) as error:
+        print(f"container: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+    rclpy.init(args=argv)
+    nodes: list[Node] = []
+    try:
+        executor = LeanExecutor()
+        for factory in factories:
+            nodes.append(factory())
+            executor.add_node(nodes[-1])
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ConfigurationError as error:
+        report_configuration_error(getattr(factories[len(nodes)], "__name__", "node"), error)
+        raise SystemExit(2) from None
+    finally:
+        for node in nodes:
+            node.destroy_node()
+        rclpy.try_shutdown()

@@ -1,0 +1,91 @@
+"""The base of every node of the stack: its part in the start-up handshake, the simulator it talks
+to, and what happens when that simulator restarts (docs/interfaces.md, "Start-up", "Restarts").
+
+Each node publishes its iauv_msgs/Readiness on stack/node_ready (latched): not ready, with what it
+waits for, and ready once it has everything it needs to answer (the robot's description, the grasp
+plan, the simulator's info). A simulator's time that goes back (a new simulator, a reset), or a new
+session on simulator/info, is a restart: the node forgets every stamped input and its own state
+(`on_restart`), logs it, and follows the new time.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from rclpy.node import Node
+
+from iauv_common import contract
+from iauv_common.parameter_files import package_defaults
+from iauv_common.ros.parameters import node_config
+from iauv_common.ros.qos import LATCHED
+from iauv_common.validation import Schema, field
+from iauv_msgs.msg import Readiness, SimulatorInfo
+
+
+class StackNodeConfig(Schema):
+    stepping: Literal["auto", "lockstep", "realtime"] = field("how ticks are answered; auto: as simulator/info says")
+    answer_deadline: float = field(
+        "realtime: answer with the newest inputs this long after a tick's joint_states", "s", gt=0.0, le=1.0
+    )
+
+
+class StackNode(Node):
+    def __init__(self, name: str, **node_options: object) -> None:
+        super().__init__(name, **node_options)
+        self.stack_config = node_config(self, StackNodeConfig, package_defaults("iauv_common", "stack_node"))
+        self.simulator: SimulatorInfo | None = None
+        self.restarts = 0
+        self._readiness: tuple[bool, str] | None = None
+        self._readiness_pub = self.create_publisher(Readiness, contract.NODE_READY, LATCHED)
+        self.create_subscription(SimulatorInfo, contract.SIMULATOR_INFO, self._on_simulator_info, LATCHED)
+
+    # -- readiness -------------------------------------------------------------------------------
+    def waiting_for(self) -> list[str]:
+        """What the node still needs before it can answer (extended by subclasses)."""
+        return [] if self.simulator is not None else [contract.SIMULATOR_INFO]
+
+    def update_readiness(self) -> None:
+        """Publish the node's readiness when it changed."""
+        missing = self.waiting_for()
+        state = (not missing, ", ".join(missing))
+        if state == self._readiness:
+            return
+        self._readiness = state
+        message = Readiness(node=self.get_fully_qualified_name(), ready=state[0], detail=state[1])
+        message.contract_version = contract.CONTRACT_VERSION
+        message.header.stamp = self.get_clock().now().to_msg()
+        self._readiness_pub.publish(message)
+        if state[0]:
+            self.get_logger().info("ready")
+
+    # -- the simulator ---------------------------------------------------------------------------
+    @property
+    def stepping(self) -> str:
+        """lockstep or realtime: the node's parameter, else the simulator's (lockstep when it says nothing)."""
+        if self.stack_config.stepping != "auto":
+            return self.stack_config.stepping
+        return self.simulator.stepping if self.simulator is not None else "lockstep"
+
+    def _on_simulator_info(self, info: SimulatorInfo) -> None:
+        previous, self.simulator = self.simulator, info
+        if previous is None:
+            self.get_logger().info(
+                f"simulator {info.name or '(unnamed)'}: contract v{info.contract_version}, {info.stepping} stepping"
+            )
+            if info.contract_version > contract.CONTRACT_VERSION:
+                self.get_logger().warning(
+                    f"the simulator speaks contract v{info.contract_version}; this node knows up to "
+                    f"v{contract.CONTRACT_VERSION}"
+                )
+        elif info.session != previous.session:
+            self.restart(f"the simulator started a new session ({info.session})")
+        self.update_readiness()
+
+    def restart(self, reason: str) -> None:
+        """Forget the old simulator's time and everything stamped with it."""
+        self.restarts += 1
+        self.get_logger().warning(f"{reason}: restart {self.restarts}, every stamped input and the state reset")
+        self.on_restart()
+
+    def on_restart(self) -> None:
+        """The node's own reset on a restart (subclasses)."""

@@ -1,0 +1,121 @@
+"""Which tick a node answers, and when (docs/interfaces.md, "Stepping"). Pure.
+
+A tick is identified by its stamp (sim time, integer ns): the simulator's joint_states. A node
+answers the newest tick once every input it requires for that tick is in:
+  - same-tick streams: an input stamped with the tick itself (the navigation estimate of the tick);
+  - previous-tick streams: an input stamped with the tick before (the mission phase the sequencer
+    published for it), so that the node producing it is never on the critical path of a tick;
+  - frames: every camera frame announced (camera_info) before the tick must have its perception
+    result, which the node then uses from the first tick after the frame.
+In lockstep these rules make every answer depend on exactly the same inputs in every run. A newer
+tick makes an unanswered older one moot: no tick is ever answered late, and no queue of stale ticks
+builds up. What to do when inputs stay missing (realtime) is the node's decision (ros.ticked_node).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Generic, TypeVar
+
+Value = TypeVar("Value")
+
+
+class StampedBuffer(Generic[Value]):
+    """Values keyed by their stamp [ns], kept in stamp order and pruned behind a horizon."""
+
+    def __init__(self) -> None:
+        self._items: dict[int, Value] = {}
+
+    def add(self, stamp: int, value: Value) -> None:
+        self._items[stamp] = value
+
+    def at(self, stamp: int) -> Value | None:
+        return self._items.get(stamp)
+
+    def latest_at_or_before(self, stamp: int) -> tuple[int, Value] | None:
+        """The value with the newest stamp <= `stamp`, with its stamp."""
+        best = None
+        for key in self._items:
+            if key <= stamp and (best is None or key > best):
+                best = key
+        return None if best is None else (best, self._items[best])
+
+    def prune(self, before: int) -> None:
+        """Forget every value stamped before `before`."""
+        if any(key < before for key in self._items):
+            self._items = {key: value for key, value in self._items.items() if key >= before}
+
+    def clear(self) -> None:
+        self._items.clear()
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+
+class TickSynchronizer:
+    def __init__(self, same_tick: Iterable[str] = (), previous_tick: Iterable[str] = (), frames: bool = False) -> None:
+        """Args: the streams required at the tick's own stamp and at the previous tick's; whether
+        announced camera frames must have their perception result before the next tick."""
+        self.same_tick = frozenset(same_tick)
+        self.previous_tick = frozenset(previous_tick)
+        self.frames = frames
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every tick and input (a restarted simulator)."""
+        self.tick: int | None = None  # the newest tick
+        self.previous: int | None = None  # the tick before it
+        self.answered: int | None = None
+        self.arrived: dict[str, int] = {}
+        self.announced: set[int] = set()
+        self.done: set[int] = set()
+
+    def start_tick(self, stamp: int) -> bool:
+        """joint_states of tick `stamp` arrived. False (and nothing changes) if it is not newer than the
+        newest tick."""
+        if self.tick is not None and stamp <= self.tick:
+            return False
+        self.previous, self.tick = self.tick, stamp
+        return True
+
+    def note(self, stream: str, stamp: int) -> None:
+        """An input of `stream` stamped `stamp` arrived."""
+        if self.arrived.get(stream, -1) < stamp:
+            self.arrived[stream] = stamp
+
+    def announce(self, stamp: int) -> None:
+        """A camera frame stamped `stamp` exists: its perception result is due before the next tick."""
+        if self.frames and stamp not in self.done:
+            self.announced.add(stamp)
+
+    def frame_done(self, stamp: int) -> None:
+        """The perception result of the frame stamped `stamp` is in."""
+        self.announced.discard(stamp)
+        self.done.add(stamp)
+        if len(self.done) > 64:  # only recent frames can still be announced late
+            self.done = set(sorted(self.done)[-32:])
+
+    def missing(self) -> list[str]:
+        """What the newest tick still waits for (empty when it can be answered)."""
+        t = self.tick
+        if t is None:
+            return ["joint_states"]
+        waiting = [s for s in sorted(self.same_tick) if self.arrived.get(s, -1) < t]
+        if self.previous is not None:
+            waiting += [s for s in sorted(self.previous_tick) if self.arrived.get(s, -1) < self.previous]
+        waiting += [f"perception of the frame at {s * 1e-9:.3f} s" for s in sorted(self.announced) if s < t]
+        return waiting
+
+    def ready(self) -> int | None:
+        """The tick to answer now, or None."""
+        if self.tick is None or self.tick == self.answered:
+            return None
+        return self.tick if not self.missing() else None
+
+    def pending(self) -> int | None:
+        """The newest tick, if it is not answered yet."""
+        return None if self.tick is None or self.tick == self.answered else self.tick
+
+    def answer(self, stamp: int) -> None:
+        self.answered = stamp
+        self.announced = {s for s in self.announced if s >= stamp}

@@ -1,0 +1,1 @@
+"""The I-AUV's mission: phase machine (phases), sequencer node (sequencer_node), report (report)."""

@@ -1,0 +1,217 @@
+"""The figures of merit of a mission, from its recorded ground truth and the controllers' states.
+
+What the paper reports (section "Results") and what its acceptance needs: the grasp judged in the world
+(the object lifted above where it lay on the floor, and held: it moves with the hand at the end, from
+ground_truth/object, the true vehicle pose and joint_states; contact forces are reported when the
+simulator publishes ground_truth/contacts), the vehicle's speed
+and pose errors along its reference (Figure 28), the arm's and the thumb's position errors (Figures
+29, 30), the object's path (Figure 31) and the contact forces against the gripper's force limit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from iauv_common.robot_model import RobotModel
+
+from iauv_mission.report.series import MissionSeries, rotation_matrix, world_frames
+
+AXES = ["x", "y", "z", "roll", "pitch", "yaw"]
+HELD_WINDOW = 2.0  # [s] at the end over which a held object stays put in the hand
+HELD_DRIFT = 0.01  # [m] it may move this much relative to the palm meanwhile
+OFF_THE_FLOOR = 0.01  # [m] and be at least this far above where it lay
+GROUND_TRUTH_START = 0.05  # [s] a bag whose ground truth begins later lost the start of the mission
+
+
+@dataclass(frozen=True)
+class MissionContext:
+    cruise_speed: float  # [m/s]
+    acceleration_time: float  # [s]
+    outcome: dict[str, Any] = field(default_factory=dict)  # mission.json, when there is one
+
+
+def held_in_hand(series: MissionSeries) -> tuple[bool, float]:
+    """Whether the object moves with the hand over the last HELD_WINDOW seconds: its position in the
+    palm frame (true vehicle pose, joint_states) stays within HELD_DRIFT, and it is off the floor.
+    Returns that and the drift [m]."""
+    if not len(series.object.time) or not len(series.joint_time):
+        return False, float("nan")
+    times = series.joint_time[series.joint_time >= series.joint_time[-1] - HELD_WINDOW]
+    palms = world_frames(series, ["palm"], times)["palm"]
+    objects = series.object.at(times).position
+    in_palm = np.array([p.actInv(o) for p, o in zip(palms, objects, strict=True)])
+    drift = float(np.max(np.linalg.norm(in_palm - in_palm[-1], axis=1)))
+    lifted = float(series.object.position[-1, 2] - series.object.position[0, 2])
+    return drift <= HELD_DRIFT and lifted >= OFF_THE_FLOOR, drift
+
+
+def wrap(angle: np.ndarray) -> np.ndarray:
+    return (angle + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def pose_errors(series: MissionSeries) -> tuple[np.ndarray, np.ndarray]:
+    """Reference minus ground truth of the vehicle: x, y, z [m] in world, roll, pitch, yaw [rad], at
+    the reference's stamps (Figure 28)."""
+    reference = series.reference
+    if not len(reference.time):
+        return np.zeros(0), np.zeros((0, 6))
+    truth = series.vehicle.at(reference.time)
+    position = reference.position - truth.position
+    angles = wrap(reference.euler() - truth.euler())
+    return reference.time, np.hstack([position, angles])
+
+
+def stats(values: np.ndarray) -> dict[str, float]:
+    values = np.asarray(values, dtype=float)
+    if not values.size:
+        return {"max_abs": float("nan"), "rms": float("nan")}
+    return {"max_abs": float(np.max(np.abs(values))), "rms": float(np.sqrt(np.mean(values**2)))}
+
+
+def phase_windows(series: MissionSeries, end: float) -> list[tuple[str, float, float]]:
+    windows = []
+    for k, (start, name, _) in enumerate(series.phases):
+        stop = series.phases[k + 1][0] if k + 1 < len(series.phases) else end
+        windows.append((name, start, stop))
+    return windows
+
+
+def phase_start(series: MissionSeries, name: str) -> float | None:
+    return next((t for t, n, _ in series.phases if n == name), None)
+
+
+def estimate_errors(series: MissionSeries) -> np.ndarray:
+    """Position error [m] of each pose estimate: the object in camera_optical from POSIT against the
+    truth (true vehicle pose and encoders for the camera, the simulator's object pose)."""
+    if not len(series.estimate_time) or not len(series.joint_time):
+        return np.zeros(0)
+    robot = RobotModel(series.robot_description)
+    vehicle, obj = series.vehicle.at(series.estimate_time), series.object.at(series.estimate_time)
+    index = np.clip(np.searchsorted(series.joint_time, series.estimate_time + 1e-9) - 1, 0, len(series.joint_time) - 1)
+    errors = []
+    for k in range(len(series.estimate_time)):
+        q = robot.configuration(dict(zip(series.joint_names, series.joint_positions[index[k]], strict=True)))
+        camera = pin.SE3(rotation_matrix(vehicle.orientation[k]), vehicle.position[k]) * robot.placement_in_base(
+            q, "camera_optical"
+        )
+        errors.append(float(np.linalg.norm(camera.actInv(obj.position[k]) - series.estimate_camera_position[k])))
+    return np.array(errors)
+
+
+def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str, Any]:
+    end = float(series.vehicle.time[-1])
+    start = phase_start(series, "NAVIGATION") or 0.0
+    bag_phase = series.phases[-1][1] if series.phases else "unknown"
+    outcome = context.outcome
+    metrics: dict[str, Any] = {
+        "duration": end,
+        "phases": [{"time": t, "phase": n, "reason": r} for t, n, r in series.phases],
+        # The mission's verdict when it gave one (it outlives the bag: a crash leaves no last tick).
+        "final_phase": outcome.get("phase", bag_phase),
+        "final_reason": outcome.get("reason", series.phases[-1][2] if series.phases else ""),
+        "bag_final_phase": bag_phase,
+        "counts": series.counts,
+        "warnings": [],
+    }
+    start_gap = (series.start_ns - series.first_tick_ns) * 1e-9
+    if start_gap > GROUND_TRUTH_START:
+        metrics["warnings"].append(
+            f"ground truth starts at {start_gap:.2f} s: the bag lost the start of the mission; the figures begin there"
+        )
+    if "timing" in outcome:
+        metrics["timing"] = outcome["timing"]
+    # The grasp: in the world, the object's height above where it lay, and whether the hand holds it.
+    forces = series.finger_force
+    held, drift = held_in_hand(series)
+    rest_z = float(series.object.position[0, 2]) if len(series.object.time) else float("nan")
+    heights = series.object.position[:, 2] - rest_z
+    metrics["grasp"] = {
+        "held_at_end": held,
+        "drift_in_hand": drift,
+        "lift_at_end": float(heights[-1]) if heights.size else float("nan"),
+        "max_lift": float(np.max(heights)) if heights.size else float("nan"),
+        "finger_force_max": [float(v) for v in np.max(forces, axis=0)] if len(forces) else [],
+        "finger_force_at_end": [float(v) for v in forces[-1]] if len(forces) else [],
+        "force_limit": series.force_limit,
+        "force_setpoint": series.force_setpoint,
+        "within_force_limit": bool(not len(forces) or np.max(forces) <= series.force_limit),
+        "object_start": series.object.position[0].tolist() if len(series.object.time) else [],
+        "object_end": series.object.position[-1].tolist() if len(series.object.time) else [],
+    }
+    # The vehicle: speed after the acceleration, pose errors along the reference.
+    # From the end of the acceleration until an abort (a safe abort stops the vehicle on purpose).
+    cruise_from = start + context.acceleration_time
+    cruise_until = phase_start(series, "ABORTED") or float("inf")
+    surge = series.vehicle.linear[:, 0]
+    after = (series.vehicle.time >= cruise_from) & (series.vehicle.time < cruise_until)
+    time, errors = pose_errors(series)
+    metrics["vehicle"] = {
+        "cruise_speed": context.cruise_speed,
+        "min_speed_after_acceleration": float(np.min(surge[after])) if np.any(after) else float("nan"),
+        "min_speed_ratio": float(np.min(surge[after]) / context.cruise_speed) if np.any(after) else float("nan"),
+        "pose_error": {axis: stats(errors[:, k]) for k, axis in enumerate(AXES)},
+        "navigation_position_error": stats(
+            np.linalg.norm(series.navigation.position - series.vehicle.at(series.navigation.time).position, axis=1)
+        )
+        if len(series.navigation.time)
+        else stats(np.zeros(0)),
+    }
+    # The arm and the thumb, per phase (Figures 29, 30).
+    arm_error = series.flange_reference - series.flange_measured
+    thumb_error = (
+        series.tip_reference[:, 0, :2] - series.tip_position[:, 0, :2] if len(series.gripper_time) else np.zeros((0, 2))
+    )
+    per_phase = {}
+    for name, t0, t1 in phase_windows(series, end):
+        arm_sel = (series.arm_time >= t0) & (series.arm_time < t1)
+        thumb_sel = (series.gripper_time >= t0) & (series.gripper_time < t1)
+        per_phase[name] = {
+            "arm_position_error": stats(np.linalg.norm(arm_error[arm_sel], axis=1)),
+            "thumb_position_error": stats(np.linalg.norm(thumb_error[thumb_sel], axis=1)),
+        }
+    metrics["arm"] = {"per_phase": per_phase, "overall": stats(np.linalg.norm(arm_error, axis=1))}
+    # Perception.
+    estimates = estimate_errors(series)
+    metrics["perception"] = {
+        "frames": int(len(series.pose_time)),
+        "frames_with_pose": int(np.sum(series.pose_valid)),
+        "position_error_median": float(np.median(estimates)) if estimates.size else float("nan"),
+        "position_error_max": float(np.max(estimates)) if estimates.size else float("nan"),
+    }
+    metrics["summary"] = summary(metrics)
+    return metrics
+
+
+def summary(m: dict[str, Any]) -> list[str]:
+    g, v, arm, perception = m["grasp"], m["vehicle"], m["arm"]["overall"], m["perception"]
+    held = "held" if g["held_at_end"] else "NOT held"
+    max_force = max(g["finger_force_max"], default=float("nan"))
+    pitch = np.degrees(v["pose_error"]["pitch"]["max_abs"])
+    lines = [f"WARNING: {w}" for w in m["warnings"]] + [
+        f"final phase {m['final_phase']} after {m['duration']:.1f} s; object {held} at the end, "
+        f"lifted {100 * g['lift_at_end']:.1f} cm (max {100 * g['max_lift']:.1f} cm)",
+        f"fingertip forces max {max_force:.1f} N (limit {g['force_limit']:.0f} N)",
+        f"forward speed after the acceleration >= {v['min_speed_after_acceleration']:.3f} m/s "
+        f"({100 * v['min_speed_ratio']:.0f}% of {v['cruise_speed']:.2f}); max x-error "
+        f"{100 * v['pose_error']['x']['max_abs']:.2f} cm, max pitch error {pitch:.2f} deg",
+        f"arm position error rms {100 * arm['rms']:.2f} cm (max {100 * arm['max_abs']:.2f} cm); "
+        f"pose estimates {perception['frames_with_pose']}/{perception['frames']} frames, median error "
+        f"{1000 * perception['position_error_median']:.1f} mm",
+    ]
+    if "timing" in m:
+        lines.append(timing_line(m["timing"]))
+    return lines
+
+
+def timing_line(t: dict[str, Any]) -> str:
+    """The simulator's timing figures as one line (mission.json's "timing")."""
+    latency, age = t["command_latency_ms"], t["command_age_ms"]
+    refused = sum(t["refused"].values()) + sum(t["rejected"].values())
+    return (
+        f"ticks {t['ticks']}: {t['unanswered_ticks']} unanswered, {t['ticks_answered_in_time']} answered within a "
+        f"period, {refused} commands refused or rejected; command latency p50 {latency['p50']:.1f} ms, p99 "
+        f"{latency['p99']:.1f} ms, max {latency['max']:.1f} ms; command age p99 {age['p99']:.0f} ms"
+    )

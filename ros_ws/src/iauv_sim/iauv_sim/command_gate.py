@@ -1,0 +1,226 @@
+"""Which command answers which tick, and when a tick may be stepped (docs/interfaces.md, "Stepping").
+Pure, thread-safe: the executor thread offers commands, the stepping loop opens, waits and applies.
+
+Actuators: the thrusters (thrusters/command_stamped of contract v2, or the unstamped v1
+thrusters/command), the arm and the gripper (arm/command, gripper/command: JointState with the tick's
+stamp). A command answers tick t when it carries t's stamp and is the first valid one for that
+actuator at t; a command stamped before the open tick is late, one stamped after it (or never
+opened) is foreign, a second one for the same tick is a duplicate: none of these answers a tick, all
+are counted. An unstamped thrust command answers the open tick only while no stamped thrust command
+has been seen (a v1 stack); afterwards it is ignored and counted, so that a stray unstamped publisher
+can never take the vehicle over. In realtime a late command is still applied when it is the newest
+one (a late command beats a stale one), counted as late.
+
+Lockstep waits, per tick, for every actuator of `lockstep` that is not silent; an actuator that
+leaves a tick unanswered for `wait_timeout` wall seconds becomes silent (later ticks stop waiting for
+it until it answers again). Both modes: an actuator with no valid command for `command_timeout` of sim
+time is in its safe state (the caller applies it: zero thrust, joints holding).
+"""
+
+from __future__ import annotations
+
+import enum
+import threading
+import time
+from collections import Counter, deque
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+THRUSTERS, ARM, GRIPPER = "thrusters", "arm", "gripper"
+ACTUATORS = (THRUSTERS, ARM, GRIPPER)
+
+
+class Refusal(enum.Enum):
+    LATE = "late"
+    FOREIGN = "foreign stamp"
+    DUPLICATE = "duplicate for its tick"
+    UNSTAMPED = "unstamped while stamped thrust commands drive the thrusters"
+
+
+@dataclass
+class _Actuator:
+    values: Array | None = None  # the command applied from now on
+    stamp: int | None = None  # the tick it answered (None: unstamped)
+    answered: int | None = None  # the open tick it answered
+    last_valid_tick: int | None = None  # sim time [ns] of the newest tick a valid command came for
+    silent: bool = False
+
+
+def percentiles(samples: Iterable[float]) -> dict[str, float]:
+    """p50, p99 and max of samples (nan when there are none)."""
+    values = np.asarray(list(samples), dtype=float)
+    if not values.size:
+        return {"p50": float("nan"), "p99": float("nan"), "max": float("nan")}
+    p50, p99 = np.percentile(values, [50, 99])
+    return {"p50": float(p50), "p99": float(p99), "max": float(values.max())}
+
+
+class CommandGate:
+    def __init__(
+        self,
+        lockstep: Iterable[str],
+        wait_timeout: float,
+        command_timeout_ns: int,
+        period_ns: int,
+        wall_period: float,
+        realtime: bool,
+        window: int = 2000,
+    ) -> None:
+        """Args: the actuators a lockstep tick waits for; the wall seconds a tick waits for one of them;
+        the sim time [ns] after which a silent actuator is in its safe state; one tick [ns] and its wall
+        duration [s] (realtime: period / realtime_factor); realtime stepping (late commands are taken
+        when they are the newest); how many recent ticks the timing figures cover."""
+        self.lockstep = tuple(lockstep)
+        if not self.lockstep or any(a not in ACTUATORS for a in self.lockstep):
+            raise ValueError(f"lockstep actuators must be some of {ACTUATORS}")
+        if not wait_timeout > 0.0 or command_timeout_ns <= 0 or period_ns <= 0 or not wall_period > 0.0:
+            raise ValueError("timeouts and periods must be positive")
+        self.wait_timeout, self.command_timeout_ns = wait_timeout, command_timeout_ns
+        self.period_ns, self.wall_period, self.realtime = period_ns, wall_period, realtime
+        self._condition = threading.Condition()
+        self._last_closed: int | None = None
+        self._actuators = {name: _Actuator() for name in ACTUATORS}
+        self._open: int | None = None  # the tick whose joint_states is out and not yet stepped
+        self._published: dict[int, float] = {}  # wall time each recent tick's joint_states went out
+        self._answered_at: dict[int, dict[str, float]] = {}  # arrival wall time per actuator of recent ticks
+        self.stamped_thrust_seen = False
+        self.refused: Counter[tuple[str, Refusal]] = Counter()
+        self.ticks = 0
+        self.unanswered_ticks = 0  # a tick stepped while some lockstep actuator had not answered it
+        self.ticks_in_time = 0  # every lockstep actuator answered within one period of its joint_states
+        self.latency: dict[str, deque[float]] = {a: deque(maxlen=window) for a in ACTUATORS}  # [s, wall]
+        self.age: deque[float] = deque(maxlen=window)  # [s of sim time] of the commands applied, worst actuator
+        self.tick_intervals: deque[float] = deque(maxlen=window)  # [s, wall] between joint_states
+
+    # -- the stepping loop ---------------------------------------------------------------------------
+    def open(self, tick: int, wall: float | None = None) -> None:
+        """Tick `tick` [ns]: its joint_states has just been published (at wall time `wall`)."""
+        wall = time.monotonic() if wall is None else wall
+        with self._condition:
+            if self._published:
+                last = max(self._published)
+                self.tick_intervals.append(wall - self._published[last])
+            self._open = tick
+            self._published[tick] = wall
+            self._answered_at[tick] = {}
+            horizon = tick - 64 * self.period_ns
+            for stamp in [s for s in self._published if s < horizon]:
+                del self._published[stamp]
+                self._answered_at.pop(stamp, None)
+
+    def wait(self) -> list[str]:
+        """Lockstep: block until every awaited actuator answered the open tick or `wait_timeout`
+        passes; returns the actuators that did not answer (they become silent). When every actuator is
+        silent the tick waits for any of them: a stack that answers nothing does not make the
+        simulator race ahead."""
+        deadline = time.monotonic() + self.wait_timeout
+        with self._condition:
+            while (missing := self._missing()) and (remaining := deadline - time.monotonic()) > 0.0:
+                self._condition.wait(remaining)
+            for name in missing:
+                self._actuators[name].silent = True
+            return missing
+
+    def _missing(self) -> list[str]:
+        awaited = [name for name in self.lockstep if not self._actuators[name].silent]
+        if not awaited:  # all silent: wait until one of them answers
+            if any(self._actuators[name].answered == self._open for name in self.lockstep):
+                return []
+            return list(self.lockstep)
+        return [name for name in awaited if self._actuators[name].answered != self._open]
+
+    def close(self, tick: int) -> dict[str, Array | None]:
+        """The open tick `tick` is being stepped: the command of each actuator for [tick, tick + 1), or
+        None when the actuator is in its safe state (no valid command for command_timeout of sim time)."""
+        with self._condition:
+            self.ticks += 1
+            answered = self._answered_at.get(tick, {})
+            if any(name not in answered for name in self.lockstep):
+                self.unanswered_ticks += 1
+            elif all(answered[name] - self._published[tick] <= self.wall_period for name in self.lockstep):
+                self.ticks_in_time += 1
+            commands: dict[str, Array | None] = {}
+            ages = []
+            for name, actuator in self._actuators.items():
+                fresh = (
+                    actuator.last_valid_tick is not None and tick - actuator.last_valid_tick < self.command_timeout_ns
+                )
+                commands[name] = actuator.values if fresh else None
+                if fresh and actuator.stamp is not None:
+                    ages.append((tick - actuator.stamp) * 1e-9)
+            if ages:
+                self.age.append(max(ages))
+            self._open, self._last_closed = None, tick
+            return commands
+
+    def in_safe_state(self, tick: int) -> list[str]:
+        """The actuators without a valid command for command_timeout at tick `tick`."""
+        with self._condition:
+            return [
+                name
+                for name, a in self._actuators.items()
+                if a.last_valid_tick is None or tick - a.last_valid_tick >= self.command_timeout_ns
+            ]
+
+    # -- the executor thread -------------------------------------------------------------------------
+    def offer(self, actuator: str, stamp: int | None, values: Array, wall: float | None = None) -> Refusal | None:
+        """A valid command for `actuator` stamped `stamp` [ns] (None: unstamped v1 thrust) arrived at
+        wall time `wall`. Returns None when it answers the open tick, else why it does not (counted; a
+        late command is still taken in realtime when it is the newest)."""
+        wall = time.monotonic() if wall is None else wall
+        with self._condition:
+            a = self._actuators[actuator]
+            if stamp is None:
+                if self.stamped_thrust_seen:
+                    return self._refuse(actuator, Refusal.UNSTAMPED)
+                stamp = self._open if self._open is not None else self._last_closed
+            elif actuator == THRUSTERS:
+                self.stamped_thrust_seen = True
+            if stamp is None or stamp not in self._published:
+                return self._refuse(actuator, Refusal.FOREIGN)
+            if stamp == self._open:
+                if a.answered == stamp:
+                    return self._refuse(actuator, Refusal.DUPLICATE)
+                a.answered = stamp
+                self._answered_at[stamp][actuator] = wall
+                self.latency[actuator].append(wall - self._published[stamp])
+                self._take(a, stamp, values)
+                if not self._missing():
+                    self._condition.notify_all()
+                return None
+            if self.realtime and (a.stamp is None or stamp > a.stamp):
+                self._take(a, stamp, values)
+            a.silent = False  # it is alive: the next ticks wait for it again
+            return self._refuse(actuator, Refusal.LATE)
+
+    def _refuse(self, actuator: str, refusal: Refusal) -> Refusal:
+        self.refused[(actuator, refusal)] += 1
+        return refusal
+
+    @staticmethod
+    def _take(a: _Actuator, stamp: int, values: Array) -> None:
+        a.values, a.stamp, a.silent = values, stamp, False
+        if a.last_valid_tick is None or stamp > a.last_valid_tick:
+            a.last_valid_tick = stamp
+
+    # -- figures ---------------------------------------------------------------------------------------
+    def timing(self) -> dict[str, object]:
+        """Latency [s] of each actuator's commands after their joint_states, age [s] of the commands
+        applied, tick interval jitter [s] (|interval - wall period|), and the counts."""
+        with self._condition:
+            latencies = [v for values in self.latency.values() for v in values]
+            return {
+                "ticks": self.ticks,
+                "unanswered_ticks": self.unanswered_ticks,
+                "ticks_answered_in_time": self.ticks_in_time,
+                "latency": percentiles(latencies),
+                "latency_by_actuator": {a: percentiles(v) for a, v in self.latency.items()},
+                "age": percentiles(self.age),
+                "jitter": percentiles(abs(i - self.wall_period) for i in self.tick_intervals),
+                "refused": {f"{a} {r.value}": n for (a, r), n in sorted(self.refused.items(), key=lambda x: x[0][0])},
+                "silent": [name for name, a in self._actuators.items() if a.silent],
+            }

@@ -1,0 +1,1 @@
+"""Bags: the rosbag2 MCAP recorder, replay, `bag info`, and the reader they share."""

@@ -1,0 +1,251 @@
+"""`scripts/iauv record`: record topics into a rosbag2 MCAP bag (bags.writer).
+
+The recorder subscribes to each topic with a QoS that matches every publisher (reliable only if all
+of them are, transient local if any is), picks up topics that appear later (the graph is polled twice
+a second on the steady clock, so that the first half second of sim time is not lost waiting for a
+/clock), and writes the serialized messages as received (raw subscriptions: nothing is deserialised),
+stamped with its ROS clock (sim time with --use-sim-time). It spins the lean executor and takes every
+message a wait finds. A chunk is written and metadata.yaml rewritten at least every --chunk-seconds;
+SIGINT and SIGTERM close the bag properly; a full disk ends the recording with exit status 3.
+
+With --ready-namespace NS it takes part in the stack's start-up handshake (docs/interfaces.md,
+"Start-up"): it publishes on NS/stack/node_ready that it is ready once it is subscribed, and matched, to
+every topic the simulator's NS/simulator/info lists, so that a bag never lacks the first tick.
+"""
+
+from __future__ import annotations
+
+import errno
+import importlib
+import re
+import signal
+import sys
+import time
+from datetime import datetime
+from pathlib import Path
+
+import rclpy
+from iauv_common import contract
+from iauv_common.message_definitions import known
+from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.qos import LATCHED
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from iauv_msgs.msg import Readiness, SimulatorInfo
+from iauv_tools.bags.writer import BagWriter, QosDict
+from iauv_tools.cli import build_parser
+
+SKIP = {"/rosout", "/parameter_events"}  # ROS housekeeping, as ros2 bag record leaves them out
+DISK_FULL = 3  # exit status
+
+
+def offered_qos(node: Node, topic: str) -> tuple[QoSProfile, list[QosDict]]:
+    """A subscription QoS compatible with every publisher of `topic`, and the offered profiles (v9 form)."""
+    publishers = node.get_publishers_info_by_topic(topic)
+    reliable = bool(publishers) and all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
+    latched = any(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
+    profile = QoSProfile(
+        depth=1000,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+    )
+    zero = {"sec": 0, "nsec": 0}
+    offered = [
+        {
+            "history": p.qos_profile.history.name.lower(),
+            "depth": int(p.qos_profile.depth),
+            "reliability": p.qos_profile.reliability.name.lower(),
+            "durability": p.qos_profile.durability.name.lower(),
+            "deadline": zero,
+            "lifespan": zero,
+            "liveliness": p.qos_profile.liveliness.name.lower(),
+            "liveliness_lease_duration": zero,
+            "avoid_ros_namespace_conventions": False,
+        }
+        for p in publishers
+    ]
+    return profile, offered
+
+
+def message_class(msgtype: str) -> type:
+    """The Python class of a ROS type name such as sensor_msgs/msg/Image."""
+    package, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+class Recorder(Node):
+    def __init__(
+        self,
+        output: Path,
+        topics: list[str],
+        record_all: bool,
+        exclude: str | None,
+        chunk_seconds: float,
+        ready_namespace: str | None = None,
+    ) -> None:
+        super().__init__("recorder", namespace="iauv_tools")
+        self.bag = BagWriter(output)
+        self.topics = set(topics)
+        self.record_all = record_all
+        self.exclude = re.compile(exclude) if exclude else None
+        self.chunk_seconds = chunk_seconds
+        self.channels: dict[str, int] = {}
+        self.subscriptions_by_topic: dict[str, object] = {}
+        self.unknown: set[str] = set()
+        self.last_flush = time.monotonic()
+        self.closed = False
+        self.disk_full = False
+        self.ready_namespace = ready_namespace.rstrip("/") if ready_namespace else None
+        self.simulator: SimulatorInfo | None = None
+        self.ready_pub = None
+        self.declared: bool | None = None
+        if self.ready_namespace is not None:
+            self.ready_pub = self.create_publisher(Readiness, f"{self.ready_namespace}/{contract.NODE_READY}", LATCHED)
+            self.create_subscription(
+                SimulatorInfo, f"{self.ready_namespace}/{contract.SIMULATOR_INFO}", self.on_simulator, LATCHED
+            )
+        self.discover()
+        # Steady-clock polling: on sim time the timer would not fire before the first /clock, and the
+        # first half second of the simulation would be lost.
+        self.create_timer(0.5, self.discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.create_timer(0.05, self.poll_readiness, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def wanted(self, topic: str) -> bool:
+        if topic in SKIP or (self.exclude and self.exclude.search(topic)):
+            return False
+        return self.record_all or topic in self.topics
+
+    def discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.channels or topic in self.unknown or not self.wanted(topic):
+                continue
+            msgtype = types[0]
+            if not known(msgtype):
+                self.unknown.add(topic)
+                self.get_logger().warning(f"{topic}: unknown message type {msgtype}, not recorded")
+                continue
+            profile, offered = offered_qos(self, topic)
+            if not offered:
+                continue
+            self.channels[topic] = self.bag.add_topic(topic, msgtype, offered)
+            self.subscriptions_by_topic[topic] = self.create_subscription(
+                message_class(msgtype),
+                topic,
+                lambda data, c=self.channels[topic]: self.store(c, data),
+                profile,
+                raw=True,
+            )
+
+    # -- the handshake -------------------------------------------------------------------------------
+    def on_simulator(self, info: SimulatorInfo) -> None:
+        self.simulator = info
+        self.discover()
+
+    def waiting_for(self) -> list[str]:
+        if self.simulator is None:
+            return [f"{self.ready_namespace}/{contract.SIMULATOR_INFO}"]
+        return [
+            topic
+            for topic in self.simulator.published_topics
+            if self.wanted(topic)
+            and topic not in self.unknown
+            and (
+                topic not in self.subscriptions_by_topic or not self.subscriptions_by_topic[topic].get_publisher_count()
+            )
+        ]
+
+    def poll_readiness(self) -> None:
+        if self.ready_pub is None:
+            return
+        missing = self.waiting_for()
+        if missing and len(missing) < 10:
+            self.discover()
+            missing = self.waiting_for()
+        ready = not missing
+        if ready == self.declared:
+            return
+        self.declared = ready
+        detail = (
+            "" if ready else f"not subscribed yet to {', '.join(missing[:5])}" + (" ..." if len(missing) > 5 else "")
+        )
+        message = Readiness(node=self.get_fully_qualified_name(), ready=ready, detail=detail)
+        message.contract_version = contract.CONTRACT_VERSION
+        self.ready_pub.publish(message)
+
+    # -- writing -------------------------------------------------------------------------------------
+    def store(self, channel: int, data: bytes) -> None:
+        if self.closed:
+            return
+        try:
+            self.bag.write(channel, self.get_clock().now().nanoseconds, data)
+            if time.monotonic() - self.last_flush >= self.chunk_seconds:
+                self.bag.flush()
+                self.last_flush = time.monotonic()
+        except OSError as error:
+            if error.errno != errno.ENOSPC:
+                raise
+            self.disk_full = True
+            self.closed = True
+            self.get_logger().fatal(f"the disk is full: the recording stops ({self.bag.path})")
+
+    @property
+    def counts(self) -> dict[str, int]:
+        return {topic: self.bag.counts[channel] for topic, channel in self.channels.items()}
+
+    def close(self) -> None:
+        self.closed = True
+        try:
+            self.bag.close()
+        except OSError as error:
+            if error.errno != errno.ENOSPC:
+                raise
+            self.disk_full = True
+
+
+def default_output() -> Path:
+    return Path(f"bag-{datetime.now().strftime('%Y%m%d-%H%M%S')}")
+
+
+def main(argv: list[str]) -> int:
+    arguments = build_parser().parse_args(["record", *argv])
+    if not arguments.topics and not arguments.all:
+        print("scripts/iauv record: name topics to record, or --all", file=sys.stderr)
+        return 2
+    output = Path(arguments.output) if arguments.output else default_output()
+    if output.exists():
+        print(f"scripts/iauv record: {output} exists already; not overwriting", file=sys.stderr)
+        return 2
+    rclpy.init()
+    recorder = Recorder(
+        output, arguments.topics, arguments.all, arguments.exclude, arguments.chunk_seconds, arguments.ready_namespace
+    )
+    recorder.set_parameters([rclpy.parameter.Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
+    executor = LeanExecutor()
+    executor.add_node(recorder)
+    stop = {"requested": False}
+
+    def request_stop(*_: object) -> None:
+        stop["requested"] = True
+
+    signal.signal(signal.SIGTERM, request_stop)
+    signal.signal(signal.SIGINT, request_stop)
+    deadline = time.monotonic() + arguments.duration if arguments.duration else None
+    try:
+        while not stop["requested"] and not recorder.disk_full and (deadline is None or time.monotonic() < deadline):
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
+        pass
+    finally:
+        recorder.close()
+        total = sum(recorder.counts.values())
+        print(f"recorded {total} messages on {len(recorder.counts)} topics into {output}", file=sys.stderr)
+        recorder.destroy_node()
+        rclpy.try_shutdown()
+    return DISK_FULL if recorder.disk_full else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

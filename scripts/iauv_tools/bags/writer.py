@@ -1,0 +1,127 @@
+"""Writing rosbag2 bags: a folder with metadata.yaml (rosbag2 version 9) and one MCAP file (profile
+ros2, CDR messages, ros2msg schemas with the full definitions, chunk and data CRCs), from serialized
+messages. No rclpy: the recorder, the bag benchmark and the tests share it.
+
+Crash safety: `flush` closes the chunk in progress, writes it to the file and rewrites metadata.yaml,
+so that after a kill everything before the last flush is readable (`scripts/iauv bag info` rebuilds
+the summary a killed writer could not write).
+"""
+
+from __future__ import annotations
+
+import os
+from io import StringIO
+from pathlib import Path
+from typing import Any, BinaryIO
+
+from iauv_common.message_definitions import ros2msg_definition, stack_typestore
+from mcap.writer import CompressionType, Writer
+from ruamel.yaml import YAML
+
+QosDict = dict[str, Any]
+
+
+def yaml_text(data: object) -> str:
+    stream = StringIO()
+    yaml = YAML(typ="safe")
+    yaml.default_flow_style = False
+    yaml.dump(data, stream)
+    return stream.getvalue()
+
+
+class BagWriter:
+    def __init__(self, folder: Path, chunk_size: int = 4 * 1024 * 1024) -> None:
+        """Create the bag folder (it must not exist) and its .mcap file."""
+        folder.mkdir(parents=True)
+        self.folder = folder
+        self.path = folder / f"{folder.name}_0.mcap"
+        self.stream: BinaryIO = open(self.path, "wb")  # noqa: SIM115 - closed in close()
+        self.writer = Writer(self.stream, chunk_size=chunk_size, compression=CompressionType.NONE)
+        self.writer.start(profile="ros2", library="iauv_tools")
+        self.schemas: dict[str, int] = {}
+        self.hashes: dict[str, str] = {}
+        self.topics: dict[int, tuple[str, str, list[QosDict]]] = {}
+        self.counts: dict[int, int] = {}
+        self.start_ns: int | None = None
+        self.end_ns = 0
+        self.closed = False
+
+    def add_topic(self, topic: str, msgtype: str, offered_qos: list[QosDict]) -> int:
+        """A channel for `topic` of type `msgtype` (as sensor_msgs/msg/Image) with its publishers'
+        offered QoS profiles (rosbag2 v9 form); returns its id."""
+        if msgtype not in self.schemas:
+            self.schemas[msgtype] = self.writer.register_schema(
+                name=msgtype, encoding="ros2msg", data=ros2msg_definition(msgtype).encode()
+            )
+            self.hashes[msgtype] = stack_typestore().hash_rihs01(msgtype)
+        channel = self.writer.register_channel(
+            topic=topic,
+            message_encoding="cdr",
+            schema_id=self.schemas[msgtype],
+            metadata={"offered_qos_profiles": yaml_text(offered_qos)},
+        )
+        self.topics[channel] = (topic, msgtype, offered_qos)
+        self.counts[channel] = 0
+        return channel
+
+    def write(self, channel: int, log_time: int, data: bytes) -> None:
+        self.writer.add_message(channel, log_time, data, log_time)
+        self.counts[channel] += 1
+        self.start_ns = log_time if self.start_ns is None else min(self.start_ns, log_time)
+        self.end_ns = max(self.end_ns, log_time)
+
+    def flush(self) -> None:
+        """Close the chunk in progress, write it to the file and rewrite metadata.yaml."""
+        self.writer.flush()
+        self.write_metadata()
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        self.closed = True
+        self.writer.finish()
+        self.stream.close()
+        self.write_metadata()
+
+    def write_metadata(self) -> None:
+        """metadata.yaml as rosbag2 writes it (version 9), replaced atomically."""
+        count = sum(self.counts.values())
+        start = self.start_ns or 0
+        duration = self.end_ns - start if count else 0
+        info = {
+            "version": 9,
+            "storage_identifier": "mcap",
+            "relative_file_paths": [self.path.name],
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": count,
+            "topics_with_message_count": [
+                {
+                    "topic_metadata": {
+                        "name": topic,
+                        "type": msgtype,
+                        "serialization_format": "cdr",
+                        "offered_qos_profiles": offered,
+                        "type_description_hash": self.hashes[msgtype],
+                    },
+                    "message_count": self.counts[channel],
+                }
+                for channel, (topic, msgtype, offered) in self.topics.items()
+            ],
+            "compression_format": "",
+            "compression_mode": "",
+            "files": [
+                {
+                    "path": self.path.name,
+                    "starting_time": {"nanoseconds_since_epoch": start},
+                    "duration": {"nanoseconds": duration},
+                    "message_count": count,
+                }
+            ],
+            "custom_data": None,
+            "ros_distro": "jazzy",
+        }
+        path = self.folder / "metadata.yaml"
+        partial = path.with_name("metadata.yaml.partial")
+        partial.write_text(yaml_text({"rosbag2_bagfile_information": info}))
+        os.replace(partial, path)
