@@ -9,15 +9,14 @@ import pytest
 
 from iauv_control.clik import Clik, ClikGains, perpendicular_basis
 from iauv_control.joint_control import JointPid, JointPidGains
-from iauv_control.robot_model import RobotModel
-from iauv_sim.description.urdf_builder import build_robot_description
-from iauv_sim.parameters import load_config
+from iauv_common.robot_model import RobotModel
+from tests.support.configuration import robot_model
 from tests.support.rehearsal import rehearse
 
 
 @pytest.fixture(scope="module")
 def robot() -> RobotModel:
-    return RobotModel(build_robot_description(load_config("iauv")["robot"]).urdf)
+    return robot_model()
 
 
 def test_perpendicular_basis_is_orthonormal_and_normal_to_the_axis() -> None:

@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 from nav_msgs.msg import Odometry
 
-from iauv_control.ros_support import RELIABLE
+from iauv_common.ros.qos import RELIABLE
 from iauv_msgs.msg import MissionPhase
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
 from tests.support.stack_harness import start_stack

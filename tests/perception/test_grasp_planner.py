@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from iauv_perception.grasp_planner import PlannerConfig, plan_grasp, quality, virtual_forces
+from iauv_perception.grasp_planner import plan_grasp, quality, virtual_forces
 from iauv_perception.surfaces import cylinder, sphere
+from tests.support.configuration import planner
 
 CYLINDER = cylinder(0.025, 0.06)  # Table 8
 SPHERE = sphere(0.05)
@@ -38,7 +39,7 @@ def test_non_equilateral_starts_reach_an_equilateral_grasp_through_the_centre_of
     rng = np.random.default_rng(0)
     heights = (-0.02, 0.02, 0.0) if surface is CYLINDER else (-0.015, 0.015, 0.0)
     radius = 0.025 if surface is CYLINDER else 0.05
-    config = PlannerConfig()
+    config = planner()
     for initial in starts(radius, heights, rng):
         q1_start = quality(initial, np.zeros(3), np.array([0.0, 0.0, 1.0]))[0]
         plan = plan_grasp(surface, initial, config=config)
@@ -50,14 +51,14 @@ def test_non_equilateral_starts_reach_an_equilateral_grasp_through_the_centre_of
 
 def test_contacts_end_on_the_surface_after_the_safety_distance() -> None:
     initial = np.array([[0.025, 0.0, 0.02], [0.0, 0.025, -0.01], [-0.025, 0.0, 0.005]])
-    plan = plan_grasp(CYLINDER, initial, config=PlannerConfig(safety_distance=0.01))
+    plan = plan_grasp(CYLINDER, initial, config=planner(safety_distance=0.01))
     assert np.allclose(np.hypot(plan.positions[:, 0], plan.positions[:, 1]), 0.025)
 
 
 def test_the_equilateral_grasp_through_the_centre_is_an_equilibrium() -> None:
     angles = np.radians([0.0, 120.0, 240.0])
     normals = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(3)])
-    forces = virtual_forces(0.025 * normals, normals, np.zeros(3), np.array([0.0, 0.0, 1.0]), PlannerConfig())
+    forces = virtual_forces(0.025 * normals, normals, np.zeros(3), np.array([0.0, 0.0, 1.0]), planner())
     tangential = forces - np.sum(forces * normals, axis=1, keepdims=True) * normals
     assert np.abs(tangential).max() < 1e-12
     q1, q2, q3 = quality(0.025 * normals, np.zeros(3), np.array([0.0, 0.0, 1.0]))

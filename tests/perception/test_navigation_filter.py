@@ -9,8 +9,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from iauv_perception.navigation_filter import FilterConfig, NavigationFilter, geodetic_to_local
-from iauv_sim.sensors.measurements import ImuKinematics, local_to_geodetic, strapdown_means
+from iauv_perception.navigation_filter import FilterConfig, NavigationFilter
+from iauv_sim.sensors.measurements import ImuKinematics, strapdown_means
 
 G = 9.81
 DVL = np.array([0.0, 0.0, -0.2])
@@ -175,7 +175,17 @@ def test_the_dvl_lever_arm_is_taken_at_the_measurement_instant() -> None:
     assert f.rejections.dvl == 0
 
 
-def test_geodesy_round_trip() -> None:
-    lat, lon, _ = local_to_geodetic(123.0, -45.0, 0.0, 44.095, 9.86)
-    east, north = geodetic_to_local(lat, lon, 44.095, 9.86)
-    assert east == pytest.approx(123.0, abs=0.01) and north == pytest.approx(-45.0, abs=0.01)
+def test_non_finite_inputs_are_refused_and_a_non_finite_state_is_set_back_to_the_last_finite_one() -> None:
+    f = NavigationFilter(config())
+    f.initialise_attitude(np.eye(3))
+    f.predict(0.0, np.array([0.0, 0.0, G]), np.zeros(3))
+    f.predict(0.01, np.array([0.0, 0.0, G]), np.zeros(3))
+    assert not f.guard()
+    before = f.position.copy()
+    f.predict(0.02, np.array([float("nan"), 0.0, G]), np.zeros(3))  # a sample with NaN: refused, last one held
+    assert not f.update_dvl(np.array([float("inf"), 0.0, 0.0]))
+    assert f.refused_inputs == 2 and f.is_finite()
+    assert not f.guard()
+    f.velocity[0] = float("nan")  # whatever made it so, nothing non-finite leaves the filter
+    assert f.guard() and f.resets == 1
+    assert f.is_finite() and np.allclose(f.position, before, atol=1e-3)

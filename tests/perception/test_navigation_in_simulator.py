@@ -11,7 +11,7 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 
-from iauv_control.ros_support import RELIABLE
+from iauv_common.ros.qos import RELIABLE
 from iauv_msgs.msg import MissionPhase
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
 from tests.support.stack_harness import start_stack
@@ -23,7 +23,7 @@ class DvlRelay(Node):
     """dvl/twist -> dvl/relayed, except during DROPOUT."""
 
     def __init__(self, **options: object) -> None:
-        super().__init__("dvl_relay", namespace="iauv", **options)
+        super().__init__("dvl_relay", **options)
         self.publisher = self.create_publisher(TwistWithCovarianceStamped, "dvl/relayed", qos_profile_sensor_data)
         self.create_subscription(TwistWithCovarianceStamped, "dvl/twist", self.relay, qos_profile_sensor_data)
 
@@ -39,7 +39,7 @@ def vector(v: object) -> np.ndarray:
 @pytest.fixture(scope="module")
 def errors() -> dict[str, np.ndarray]:
     with harness() as h:
-        h.add(DvlRelay(context=h.context))
+        h.add(DvlRelay(context=h.context, namespace="iauv"))
         nodes = start_stack(h, MissionPhase.NAVIGATION, ideal=False, navigation_remaps={"dvl/twist": "dvl/relayed"})
         recorder = h.add(
             Recorder(h.context, {"ground_truth/odom": (Odometry, RELIABLE), "navigation/odom": (Odometry, RELIABLE)})

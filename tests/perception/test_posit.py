@@ -8,10 +8,9 @@ import pinocchio as pin
 import pytest
 
 from iauv_perception.posit import PositError, posit
-from iauv_sim.parameters import load_config
-from iauv_sim.physics.model import object_description
+from tests.support.configuration import object_model
 
-OBJECT = object_description(load_config("object")["object"])
+MARKERS = object_model().markers
 K = np.array([[457.0, 0.0, 319.5], [0.0, 457.0, 239.5], [0.0, 0.0, 1.0]])
 
 
@@ -35,7 +34,7 @@ def random_pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
 def visible(rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:
     camera_in_object = -rotation.T @ translation
     return np.array(
-        [n @ (camera_in_object - p) > 0.0 for p, n in zip(OBJECT.marker_positions, OBJECT.marker_normals, strict=True)]
+        [n @ (camera_in_object - p) > 0.0 for p, n in zip(MARKERS.position_array, MARKERS.normal_array, strict=True)]
     )
 
 
@@ -60,7 +59,7 @@ def test_exact_correspondences_give_the_pose_to_1e6() -> None:
     rng = np.random.default_rng(0)
     for _ in range(200):
         rotation, translation = random_pose(rng)
-        points = OBJECT.marker_positions[visible(rotation, translation)]
+        points = MARKERS.position_array[visible(rotation, translation)]
         if len(points) < 4:
             continue
         result = posit(points, normalise(images(rotation, translation, points)))
@@ -71,11 +70,11 @@ def test_exact_correspondences_give_the_pose_to_1e6() -> None:
 
 
 def test_coplanar_or_too_few_points_fail_clearly() -> None:
-    top = OBJECT.marker_positions[:4]  # the four markers on the top face
+    top = MARKERS.position_array[:4]  # the four markers on the top face
     with pytest.raises(PositError, match="coplanar"):
         posit(top, np.zeros((4, 2)) + [[0.0, 0.0], [0.1, 0.0], [0.0, 0.1], [0.1, 0.1]])
     with pytest.raises(PositError, match="at least 4"):
-        posit(OBJECT.marker_positions[:3], np.zeros((3, 2)))
+        posit(MARKERS.position_array[:3], np.zeros((3, 2)))
 
 
 def test_with_half_a_pixel_of_noise_posit_is_within_1_2x_of_solvepnp() -> None:
@@ -85,7 +84,7 @@ def test_with_half_a_pixel_of_noise_posit_is_within_1_2x_of_solvepnp() -> None:
     posit_errors, pnp_errors = [], []
     while len(posit_errors) < 1000:
         rotation, translation = random_pose(rng)
-        points = OBJECT.marker_positions[visible(rotation, translation)]
+        points = MARKERS.position_array[visible(rotation, translation)]
         if len(points) < 6:
             continue
         pixels = images(rotation, translation, points) + rng.normal(0.0, 0.5, (len(points), 2))

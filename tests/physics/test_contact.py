@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from iauv_sim.physics import _core
-from tests.support.physics import robot_parameters
+from tests.support.configuration import robot
 
 R_C, HALF, R_F = 0.025, 0.03, 0.0075  # Table 8 cylinder, our fingertip radius
 IDENTITY3 = np.eye(3)
@@ -17,8 +17,8 @@ IDENTITY3 = np.eye(3)
 @pytest.fixture(scope="module")
 def parameters() -> _core.ContactParameters:
     contact = _core.ContactParameters()
-    for key, value in robot_parameters()["contact"].items():
-        setattr(contact, key, int(value) if key == "floor_rim_points" else float(value))
+    for key, value in robot().contact.model_dump().items():
+        setattr(contact, key, value)
     return contact
 
 
@@ -27,7 +27,7 @@ def rotation_y(angle: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def test_table6_values_are_the_defaults(parameters: _core.ContactParameters) -> None:
+def test_table6_values_are_the_robots_contact_parameters(parameters: _core.ContactParameters) -> None:
     assert (parameters.stiffness, parameters.damping) == (10000.0, 100.0)
     assert (parameters.static_friction, parameters.kinetic_friction, parameters.friction_curve) == (0.5, 0.3, 5.0)
 

@@ -53,10 +53,10 @@ def test_mass_matrix_is_rigid_body_plus_armature_plus_added_mass() -> None:
 def test_forward_dynamics_without_fluid_matches_pinocchio_aba() -> None:
     model = make_model(contacts=False, object_enabled=False, hydrodynamics=False, buoyancy=False)
     reference, data = python_model(model)
-    reference.gravity.linear = np.array([0.0, 0.0, -model.robot["gravity"]])
+    reference.gravity.linear = np.array([0.0, 0.0, -model.robot.gravity])
     rng = np.random.default_rng(2)
     hmatrix = model.core.propeller_matrix()
-    damping = np.concatenate([[model.robot["arm"]["joint_damping"]] * 7, [model.robot["gripper"]["joint_damping"]] * 6])
+    damping = np.concatenate([[model.robot.arm.joint_damping] * 7, [model.robot.gripper.joint_damping] * 6])
     for _ in range(20):
         random_state(model, rng)
         thrust, effort = rng.uniform(-50, 50, 6), rng.uniform(-1.0, 1.0, 13)
@@ -199,8 +199,8 @@ def test_the_object_settles_on_the_floor_at_its_net_weight_over_k_n() -> None:
     model.advance(3.0)
     (floor,) = [c for c in model.contacts() if c.body_a == "object"]
     obj, robot = model.object, model.robot
-    net_weight = (obj.mass - robot["water_density"] * obj.volume) * robot["gravity"]
-    assert floor.penetration == pytest.approx(net_weight / robot["contact"]["stiffness"], rel=1e-3)
+    net_weight = (obj.mass - robot.water_density * obj.volume) * robot.gravity
+    assert floor.penetration == pytest.approx(net_weight / robot.contact.stiffness, rel=1e-3)
     assert floor.normal_force == pytest.approx(net_weight, rel=1e-3)
     assert np.linalg.norm(model.object_state().linear_velocity) < 1e-6
 
@@ -242,15 +242,15 @@ def test_integrator_order_of_convergence_on_a_smooth_problem(
 def test_thrust_and_torque_saturate_and_are_rate_limited() -> None:
     model = make_model(contacts=False, object_enabled=False)
     model.set_state(at_rest(), np.zeros(13))
-    thrusters, arm = model.robot["thrusters"], model.robot["arm"]
+    thrusters, arm = model.robot.thrusters, model.robot.arm
     model.set_commands(np.full(6, 1000.0), np.full(13, -1000.0))
     model.advance(0.01)
-    assert model.applied_thrust() == pytest.approx(np.full(6, thrusters["thrust_rate_limit"] * 0.01))
-    assert model.applied_effort()[:7] == pytest.approx(-np.asarray(arm["effort_rate_limit"]) * 0.01)
+    assert model.applied_thrust() == pytest.approx(np.full(6, thrusters.thrust_rate_limit * 0.01))
+    assert model.applied_effort()[:7] == pytest.approx(-np.asarray(arm.effort_rate_limit) * 0.01)
     model.advance(1.0)
-    assert model.applied_thrust() == pytest.approx(np.full(6, thrusters["max_thrust"]))
-    assert model.applied_effort()[:7] == pytest.approx(-np.asarray(arm["effort_limit"]))
-    assert model.applied_effort()[7:] == pytest.approx(np.full(6, -model.robot["gripper"]["effort_limit"]))
+    assert model.applied_thrust() == pytest.approx(np.full(6, thrusters.max_thrust))
+    assert model.applied_effort()[:7] == pytest.approx(-np.asarray(arm.effort_limit))
+    assert model.applied_effort()[7:] == pytest.approx(np.full(6, -model.robot.gripper.effort_limit))
 
 
 def test_a_constant_current_drags_a_neutral_body_as_its_damping_predicts() -> None:

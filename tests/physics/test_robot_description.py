@@ -8,9 +8,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from iauv_sim.description.urdf_builder import ACTUATED_JOINTS, build_robot_description, dh_transform
+from iauv_common.contract import ACTUATED_JOINTS
+from iauv_sim.config import Robot
+from iauv_sim.description.urdf_builder import build_robot_description, dh_transform
 from iauv_sim.physics.model import check_hydrodynamic_coefficients
-from tests.support.physics import finger_closing_angles, robot_parameters
+from tests.support.configuration import robot_tree
+from tests.support.physics import finger_closing_angles
 
 CONTRACT_FRAMES = [
     "base_link",
@@ -26,22 +29,22 @@ CONTRACT_FRAMES = [
 
 
 @pytest.fixture(scope="module")
-def robot() -> dict:
-    return robot_parameters()
+def robot() -> Robot:
+    return Robot.model_validate(robot_tree())
 
 
 @pytest.fixture(scope="module")
-def pinocchio_model(robot: dict) -> pin.Model:
+def pinocchio_model(robot: Robot) -> pin.Model:
     return pin.buildModelFromXML(build_robot_description(robot).urdf, pin.JointModelFreeFlyer())
 
 
-def table2_forward_kinematics(robot: dict, theta: np.ndarray) -> np.ndarray:
+def table2_forward_kinematics(robot: Robot, theta: np.ndarray) -> np.ndarray:
     """T_7^0 straight from Table 2: standard D-H with theta_2 offset by +pi/2 (eq 6)."""
-    arm = robot["arm"]
+    arm = robot.arm
     transform = np.eye(4)
     for k in range(7):
         transform = transform @ dh_transform(
-            arm["dh_a"][k], arm["dh_alpha"][k], arm["dh_d"][k], theta[k] + arm["dh_theta_offset"][k]
+            arm.dh_a[k], arm.dh_alpha[k], arm.dh_d[k], theta[k] + arm.dh_theta_offset[k]
         )
     return transform
 
@@ -53,14 +56,14 @@ def configuration(model: pin.Model, theta: np.ndarray) -> np.ndarray:
     return q
 
 
-def test_table2_offsets_are_those_of_the_paper(robot: dict) -> None:
-    arm = robot["arm"]
-    assert arm["dh_d"] == [-0.05, 0.0, 0.15, 0.0, 0.15, 0.0, 0.7]
-    assert arm["dh_theta_offset"][1] == pytest.approx(math.pi / 2)
-    assert [round(a / (math.pi / 2)) for a in arm["dh_alpha"]] == [1, 1, -1, 1, -1, 1, 0]
+def test_table2_offsets_are_those_of_the_paper(robot: Robot) -> None:
+    arm = robot.arm
+    assert arm.dh_d == [-0.05, 0.0, 0.15, 0.0, 0.15, 0.0, 0.7]
+    assert arm.dh_theta_offset[1] == pytest.approx(math.pi / 2)
+    assert [round(a / (math.pi / 2)) for a in arm.dh_alpha] == [1, 1, -1, 1, -1, 1, 0]
 
 
-def test_arm_forward_kinematics_matches_table2(robot: dict, pinocchio_model: pin.Model) -> None:
+def test_arm_forward_kinematics_matches_table2(robot: Robot, pinocchio_model: pin.Model) -> None:
     data = pinocchio_model.createData()
     rng = np.random.default_rng(7)
     base, flange = pinocchio_model.getFrameId("arm_base"), pinocchio_model.getFrameId("arm_flange")
@@ -78,11 +81,11 @@ def test_contract_frames_and_joints_exist(pinocchio_model: pin.Model) -> None:
     for frame in CONTRACT_FRAMES:
         assert pinocchio_model.existFrame(frame), frame
     names = [pinocchio_model.names[j] for j in range(2, pinocchio_model.njoints)]
-    assert names == ACTUATED_JOINTS
+    assert names == list(ACTUATED_JOINTS)
     assert pinocchio_model.nq == 7 + 13 and pinocchio_model.nv == 6 + 13
 
 
-def test_zero_joint_angles_stretch_the_arm_along_x0(robot: dict, pinocchio_model: pin.Model) -> None:
+def test_zero_joint_angles_stretch_the_arm_along_x0(robot: Robot, pinocchio_model: pin.Model) -> None:
     data = pinocchio_model.createData()
     pin.framesForwardKinematics(pinocchio_model, data, configuration(pinocchio_model, np.zeros(7)))
     base = data.oMf[pinocchio_model.getFrameId("arm_base")]
@@ -105,12 +108,12 @@ def test_fingertip_frames_are_rotated_45_degrees_from_the_second_phalanx(pinocch
         assert relative.rotation[:, 2] == pytest.approx([0.0, 0.0, 1.0], abs=1e-12)
 
 
-def test_finger_bases_form_an_equilateral_triangle_on_the_palm_rim(robot: dict, pinocchio_model: pin.Model) -> None:
+def test_finger_bases_form_an_equilateral_triangle_on_the_palm_rim(robot: Robot, pinocchio_model: pin.Model) -> None:
     data = pinocchio_model.createData()
     pin.framesForwardKinematics(pinocchio_model, data, pin.neutral(pinocchio_model))
     palm = data.oMf[pinocchio_model.getFrameId("palm")]
     bases = [palm.actInv(data.oMf[pinocchio_model.getFrameId(f"finger_{k}_base")]).translation for k in (1, 2, 3)]
-    radius = robot["gripper"]["hand_radius"]
+    radius = robot.gripper.hand_radius
     for point in bases:
         assert point[0] == pytest.approx(0.0, abs=1e-12)
         assert math.hypot(point[1], point[2]) == pytest.approx(radius)
@@ -134,15 +137,16 @@ def test_positive_finger_angle_opens_the_finger(pinocchio_model: pin.Model) -> N
     assert radii[0] < radii[1] < radii[2]
 
 
-def test_closing_angles_put_the_tip_on_the_object_within_the_joint_limits(robot: dict) -> None:
+def test_closing_angles_put_the_tip_on_the_object_within_the_joint_limits(robot: Robot) -> None:
     theta8, theta9 = finger_closing_angles(robot, 0.025)
-    limits = robot["gripper"]["position_limit"]
+    limits = robot.gripper.position_limit
     assert abs(theta8) <= limits[0] and abs(theta9) <= limits[1]
 
 
-def test_d7_is_a_parameter_and_stale_coefficients_are_refused(robot: dict) -> None:
-    shorter = robot_parameters()
-    shorter["arm"]["dh_d"][6] = 0.3
+def test_d7_is_a_parameter_and_stale_coefficients_are_refused(robot: Robot) -> None:
+    tree = robot_tree()
+    tree["arm"]["dh_d"][6] = 0.3
+    shorter = Robot.model_validate(tree)
     model = pin.buildModelFromXML(build_robot_description(shorter).urdf, pin.JointModelFreeFlyer())
     data = model.createData()
     pin.framesForwardKinematics(model, data, configuration(model, np.zeros(7)))

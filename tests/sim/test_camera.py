@@ -8,42 +8,23 @@ import numpy as np
 import pytest
 
 from iauv_perception.marker_detection import detect_markers
-from iauv_sim.parameters import load_config
-from iauv_sim.physics.model import object_description
-from iauv_sim.sensors.camera import CameraRenderer, MarkerLayout, Scene, parse_camera_config
+from iauv_sim.sensors.camera import CameraRenderer, intrinsics
+from tests.support.camera_views import look_at, scene
+from tests.support.configuration import object_model, simulator
 
 
 @pytest.fixture(scope="module")
 def setup() -> tuple:
-    obj = object_description(load_config("object")["object"])
-    config = parse_camera_config(load_config("scenario")["sensors"]["camera"])
-    layout = MarkerLayout(obj.marker_positions, obj.marker_normals, obj.marker_hues, obj.marker_radius)
-    return obj, config, CameraRenderer(config, layout)
-
-
-def look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """camera_optical placement: z towards the target, x right, y down."""
-    z = (target - eye) / np.linalg.norm(target - eye)
-    x = np.cross(z, [0.0, 0.0, 1.0])
-    if np.linalg.norm(x) < 1e-6:
-        x = np.array([0.0, -1.0, 0.0])
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    pose = np.eye(4)
-    pose[:3, :3] = np.column_stack([x, y, z])
-    pose[:3, 3] = eye
-    return pose
-
-
-def scene(obj, camera_pose: np.ndarray, object_pose: np.ndarray) -> Scene:
-    return Scene(camera_pose, -0.03, object_pose, obj.radius, 0.5 * obj.length, [], 0.005, 0.0075)
+    obj = object_model()
+    config = simulator().sensors.camera
+    return obj, config, CameraRenderer(config, obj.markers)
 
 
 def projected_markers(obj, config, camera_pose: np.ndarray, object_pose: np.ndarray) -> dict[str, np.ndarray]:
     """Pinhole projection of every marker centre facing the camera, with the CameraInfo intrinsics."""
-    k = config.intrinsics()
+    k = intrinsics(config)
     result = {}
-    for name, position, normal in zip(obj.marker_names, obj.marker_positions, obj.marker_normals, strict=True):
+    for name, position, normal in zip(obj.markers.names, obj.markers.position_array, obj.markers.normal_array, strict=True):
         world = object_pose[:3, :3] @ position + object_pose[:3, 3]
         if (object_pose[:3, :3] @ normal) @ (camera_pose[:3, 3] - world) <= 0.0:
             continue
@@ -64,7 +45,7 @@ def test_markers_appear_within_half_a_pixel_of_their_projection(setup, eye: np.n
     image = renderer.render(scene(obj, camera_pose, object_pose), np.random.default_rng(0))
     assert image.shape == (config.height, config.width, 3) and image.dtype == np.uint8
     expected = projected_markers(obj, config, camera_pose, object_pose)
-    found = {m.name: np.array([m.u, m.v]) for m in detect_markers(image, obj.marker_names, obj.marker_hues)}
+    found = {m.name: np.array([m.u, m.v]) for m in detect_markers(image, obj.markers.names, obj.markers.hues)}
     assert set(found) == set(expected)
     assert len(expected) >= 4
     for name, pixel in expected.items():
@@ -75,15 +56,15 @@ def test_markers_on_faces_turned_away_are_not_drawn(setup) -> None:
     obj, config, renderer = setup
     camera_pose = look_at(np.array([0.4, 0.0, 0.0]), np.zeros(3))  # side view along -x
     image = renderer.render(scene(obj, camera_pose, np.eye(4)), np.random.default_rng(0))
-    found = {m.name for m in detect_markers(image, obj.marker_names, obj.marker_hues)}
+    found = {m.name for m in detect_markers(image, obj.markers.names, obj.markers.hues)}
     assert found == {"side_45", "side_315"}  # the two side markers facing +x; the top is edge-on
 
 
 def test_pixel_noise_has_the_configured_sigma(setup) -> None:
     obj, config, _ = setup
     noisy = CameraRenderer(
-        type(config)(**{**config.__dict__, "pixel_noise_sigma": 4.0}),
-        MarkerLayout(obj.marker_positions, obj.marker_normals, obj.marker_hues, obj.marker_radius),
+        config.model_copy(update={"pixel_noise_sigma": 4.0}),
+        obj.markers,
     )
     clean = CameraRenderer(config, noisy.markers)
     pose = look_at(np.array([0.0, 0.0, 0.4]), np.zeros(3))
@@ -96,8 +77,7 @@ def test_pixel_noise_has_the_configured_sigma(setup) -> None:
 
 def test_attenuation_fades_distant_colours_towards_the_water(setup) -> None:
     obj, config, _ = setup
-    layout = MarkerLayout(obj.marker_positions, obj.marker_normals, obj.marker_hues, obj.marker_radius)
-    murky = CameraRenderer(type(config)(**{**config.__dict__, "attenuation": True}), layout)
+    murky = CameraRenderer(config.model_copy(update={"attenuation": True}), obj.markers)
     near_pose, far_pose = (look_at(np.array([0.0, 0.0, d]), np.zeros(3)) for d in (0.3, 3.0))
     centre = (config.height // 2, config.width // 2)
     near = murky.render(scene(obj, near_pose, np.eye(4)), np.random.default_rng(0))[centre].astype(float)

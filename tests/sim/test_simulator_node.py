@@ -1,24 +1,31 @@
-"""The simulator node against the contract: rates, noise, lockstep, determinism, bad commands."""
+"""iauv_sim.simulator_node against the contract: rates, noise, frames, the start-up, lockstep, determinism,
+silent controllers and their safe state, stamped commands, bad commands, sensor stamps off the tick."""
 
 from __future__ import annotations
 
-import math
+import threading
+import time
 
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
 
-from iauv_msgs.msg import ContactArray
-from iauv_sim.parameters import load_config
-from iauv_sim.sensors.measurements import WGS84_A, WGS84_E2
+from iauv_common.geodesy import geodetic_to_local
+from iauv_common.geometry import quaternion_to_matrix
+from iauv_common.ros.qos import LATCHED
+from iauv_msgs.msg import ContactArray, Readiness, SimulatorInfo, ThrusterCommand
+from tests.support.configuration import robot, simulator
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
 from tests.support.stub_controller import ARM, FINGERS, StubController
+
+SIM = simulator()
+ROBOT = robot()
 
 RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 SENSORS = {
@@ -45,14 +52,7 @@ FLOATING = {"physics.gravity": False, "physics.buoyancy": False}  # the vehicle 
 
 
 def quaternion_matrix(q) -> np.ndarray:
-    x, y, z, w = q.x, q.y, q.z, q.w
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return quaternion_to_matrix(np.array([q.x, q.y, q.z, q.w]))
 
 
 @pytest.fixture(scope="module")
@@ -60,12 +60,12 @@ def twenty_seconds() -> dict:
     """20 s of sim time with surge thrust and a holding stub, every sensor recorded."""
     with harness() as h:
         simulator = h.simulator(**FLOATING)
-        h.add(StubController(thrust=[15.0, 15.0, 3.0, 2.0, 2.0, 2.0], hold_gain=20.0, context=h.context))
+        h.add(StubController(thrust=[15.0, 15.0, 3.0, 2.0, 2.0, 2.0], hold_gain=20.0, context=h.context, namespace="iauv"))
         recorder = h.add(Recorder(h.context, SENSORS))
         assert wait_for(lambda: simulator.count_subscribers("/iauv/ground_truth/odom") > 0)
         run_simulator(simulator, 20.0)
         wait_for(lambda: False, timeout=0.5)  # let the last messages arrive
-        return {topic: recorder.get(topic) for topic in SENSORS} | {"missed": simulator.gate.missed_ticks}
+        return {topic: recorder.get(topic) for topic in SENSORS} | {"unanswered": simulator.gate.unanswered_ticks}
 
 
 def rate_of(messages: list) -> float:
@@ -99,44 +99,39 @@ def ground_truth_at(data: dict) -> dict[int, Odometry]:
 
 
 def test_gps_noise_has_its_sigma(twenty_seconds: dict) -> None:
-    sensors = load_config("scenario")["sensors"]["gps"]
-    antenna = np.asarray(load_config("iauv")["robot"]["sensors"]["gps_position"])
-    depth = load_config("scenario")["scenario"]["initial_depth"]
+    gps = SIM.sensors.gps
+    antenna = np.asarray(ROBOT.sensors.gps_position)
+    depth = SIM.scenario.initial_depth
     truth = ground_truth_at(twenty_seconds)
-    phi = math.radians(sensors["datum_latitude"])
-    meridian = WGS84_A * (1 - WGS84_E2) / (1 - WGS84_E2 * math.sin(phi) ** 2) ** 1.5
-    prime = WGS84_A / math.sqrt(1 - WGS84_E2 * math.sin(phi) ** 2)
     errors = []
     for fix in twenty_seconds["gps/fix"]:
         odom = truth[stamp_ns(fix)]
         p = odom.pose.pose.position
         position = np.array([p.x, p.y, p.z]) + quaternion_matrix(odom.pose.pose.orientation) @ antenna
-        east = math.radians(fix.longitude - sensors["datum_longitude"]) * prime * math.cos(phi)
-        north = math.radians(fix.latitude - sensors["datum_latitude"]) * meridian
+        east, north = geodetic_to_local(fix.latitude, fix.longitude, gps.datum_latitude, gps.datum_longitude)
         errors.append([east - position[0], north - position[1], fix.altitude - (position[2] - depth)])
-        assert fix.status.status == fix.status.STATUS_FIX
+        assert fix.status.status == fix.status.STATUS_FIX and fix.header.frame_id == "gps_link"
     std = np.std(errors, axis=0)
-    assert std[:2] == pytest.approx([sensors["horizontal_sigma"]] * 2, rel=0.10)
-    assert std[2] == pytest.approx(sensors["vertical_sigma"], rel=0.10)
+    assert std[:2] == pytest.approx([gps.horizontal_sigma] * 2, rel=0.10)
+    assert std[2] == pytest.approx(gps.vertical_sigma, rel=0.10)
 
 
 def test_pressure_noise_has_its_sigma(twenty_seconds: dict) -> None:
-    config = load_config("scenario")
-    sensor = np.asarray(load_config("iauv")["robot"]["sensors"]["pressure_position"])
-    rho_g = 1025.0 * 9.81
+    sensor = np.asarray(ROBOT.sensors.pressure_position)
+    rho_g = ROBOT.water_density * ROBOT.gravity
     truth = ground_truth_at(twenty_seconds)
     errors = []
     for sample in twenty_seconds["pressure"]:
         odom = truth[stamp_ns(sample)]
         z = odom.pose.pose.position.z + (quaternion_matrix(odom.pose.pose.orientation) @ sensor)[2]
-        measured_depth = (sample.fluid_pressure - config["sensors"]["pressure"]["atmospheric_pressure"]) / rho_g
-        errors.append(measured_depth - (config["scenario"]["initial_depth"] - z))
-        assert sample.variance == pytest.approx((rho_g * 0.3) ** 2)
-    assert np.std(errors) == pytest.approx(config["sensors"]["pressure"]["depth_sigma"], rel=0.10)
+        measured_depth = (sample.fluid_pressure - SIM.sensors.pressure.atmospheric_pressure) / rho_g
+        errors.append(measured_depth - (SIM.scenario.initial_depth - z))
+        assert sample.variance == pytest.approx((rho_g * SIM.sensors.pressure.depth_sigma) ** 2)
+    assert np.std(errors) == pytest.approx(SIM.sensors.pressure.depth_sigma, rel=0.10)
 
 
 def test_imu_noise_has_its_sigmas(twenty_seconds: dict) -> None:
-    imu = load_config("scenario")["sensors"]["imu"]
+    imu = SIM.sensors.imu.model_dump()
     truth = ground_truth_at(twenty_seconds)
     orientation, rate = [], []
     for sample in twenty_seconds["imu/data"]:
@@ -154,8 +149,8 @@ def test_imu_noise_has_its_sigmas(twenty_seconds: dict) -> None:
 
 
 def test_dvl_noise_has_its_sigma(twenty_seconds: dict) -> None:
-    sigma = load_config("scenario")["sensors"]["dvl"]["velocity_sigma"]
-    offset = np.asarray(load_config("iauv")["robot"]["sensors"]["dvl_position"])
+    sigma = SIM.sensors.dvl.velocity_sigma
+    offset = np.asarray(ROBOT.sensors.dvl_position)
     truth = ground_truth_at(twenty_seconds)
     errors = []
     for sample in twenty_seconds["dvl/twist"]:
@@ -180,20 +175,19 @@ def test_camera_info_goes_with_every_image(twenty_seconds: dict) -> None:
     assert (image.width, image.height, image.encoding) == (640, 480, "rgb8")
 
 
-def test_each_ticks_sensor_messages_precede_its_joint_states(twenty_seconds: dict) -> None:
-    assert twenty_seconds["missed"] == 0
+def test_every_tick_has_its_joint_states_and_sim_time_only_grows(twenty_seconds: dict) -> None:
+    assert twenty_seconds["unanswered"] == 0
     clock = [m.clock.sec * 10**9 + m.clock.nanosec for m in twenty_seconds["/clock"]]
     assert clock == sorted(clock) and len(set(clock)) == len(clock)
+    ticks = sorted(stamp_ns(m) for m in twenty_seconds["joint_states"])
+    assert ticks == [k * 10_000_000 for k in range(len(ticks))]  # tick k at k control periods, from 0
 
 
 def test_robot_description_is_latched() -> None:
     with harness() as h:
         simulator = h.simulator()
-        latched = QoSProfile(
-            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-        )
         wait_for(lambda: False, timeout=0.3)  # subscribe well after the description was published
-        recorder = h.add(Recorder(h.context, {"robot_description": (String, latched)}))
+        recorder = h.add(Recorder(h.context, {"robot_description": (String, LATCHED)}))
         assert wait_for(lambda: len(recorder.get("robot_description")) == 1)
         urdf = recorder.get("robot_description")[0].data
         assert urdf == simulator.model.description.urdf and '<robot name="iauv">' in urdf
@@ -202,7 +196,7 @@ def test_robot_description_is_latched() -> None:
 def ground_truth_run(seed: int, seconds: float = 5.0) -> list[tuple]:
     with harness() as h:
         simulator = h.simulator(seed=seed)
-        h.add(StubController(thrust=[10.0, 8.0, 1.0, 30.0, 30.0, -20.0], hold_gain=30.0, context=h.context))
+        h.add(StubController(thrust=[10.0, 8.0, 1.0, 30.0, 30.0, -20.0], hold_gain=30.0, context=h.context, namespace="iauv"))
         recorder = h.add(
             Recorder(
                 h.context, {"ground_truth/odom": (Odometry, RELIABLE), "ground_truth/object": (Odometry, RELIABLE)}
@@ -211,7 +205,7 @@ def ground_truth_run(seed: int, seconds: float = 5.0) -> list[tuple]:
         assert wait_for(lambda: simulator.count_subscribers("/iauv/ground_truth/odom") > 0)
         run_simulator(simulator, seconds)
         wait_for(lambda: False, timeout=0.3)
-        assert simulator.gate.missed_ticks == 0
+        assert simulator.gate.unanswered_ticks == 0
         rows = []
         for topic in ("ground_truth/odom", "ground_truth/object"):
             for m in recorder.get(topic):
@@ -226,18 +220,90 @@ def test_two_lockstep_runs_with_the_same_seed_are_bit_identical() -> None:
     assert first == second
 
 
-def test_without_a_controller_the_simulator_counts_missed_ticks_and_keeps_running() -> None:
+def test_a_silent_controller_is_no_longer_waited_for_and_its_actuators_go_to_their_safe_state() -> None:
     with harness() as h:
-        simulator = h.simulator(lockstep_timeout=0.02)
-        stub = h.add(StubController(context=h.context))
+        simulator = h.simulator(lockstep_timeout=0.05, command_timeout=0.2)
+        stub = h.add(StubController(thrust=[5.0] * 6, arm_effort=1.0, context=h.context, namespace="iauv"))
         assert wait_for(lambda: simulator.count_publishers("/iauv/arm/command") > 0)
         run_simulator(simulator, 1.0)
-        answered = simulator.gate.answered_ticks
-        assert answered >= 95 and simulator.gate.missed_ticks <= 5
+        assert simulator.gate.unanswered_ticks <= 1 and simulator.hold == {}
         h.remove(stub)
+        start = time.monotonic()
+        run_simulator(simulator, 3.0)
+        # one tick waits for the silent controller, the next ones wait while nothing answers at all
+        assert simulator.gate.unanswered_ticks >= 195
+        assert set(simulator.hold) == {"thrusters", "arm", "gripper"}
+        assert simulator.model.applied_thrust() == pytest.approx(np.zeros(6), abs=1e-9)  # ramped down to zero
+        held = simulator.hold["arm"]
+        assert np.max(np.abs(simulator.model.joint_positions()[:7] - held)) < 0.15  # the arm holds where it was
+        assert time.monotonic() - start > 1.0
+
+
+def test_the_simulator_waits_for_the_stacks_handshake_and_publishes_its_info() -> None:
+    with harness() as h:
+        simulator = h.simulator(startup="handshake")
+        recorder = h.add(Recorder(h.context, {"simulator/info": (SimulatorInfo, LATCHED)}))
+        h.add(StubController(thrust=[0.0] * 6, context=h.context, namespace="iauv", stamped=True))
+        ready = recorder.create_publisher(Readiness, "stack/ready", LATCHED)
+        thread = threading.Thread(target=simulator.run, kwargs={"until": 0.5}, daemon=True)
+        thread.start()
+        wait_for(lambda: False, timeout=1.0)
+        assert simulator.tick == 0  # no tick before stack/ready says ready
+        ready.publish(Readiness(node="stack", ready=False, detail="navigation"))
+        wait_for(lambda: False, timeout=0.5)
+        assert simulator.tick == 0
+        ready.publish(Readiness(node="stack", ready=True))
+        thread.join(30.0)
+        assert simulator.tick == 50
+        (info,) = recorder.get("simulator/info")
+        assert info.contract_version == 2 and info.stepping == "lockstep" and info.control_period_ns == 10_000_000
+        assert {"/iauv/joint_states", "/iauv/imu/data", "/iauv/ground_truth/odom"} <= set(info.published_topics)
+
+
+def drive_with_stray_publishers(stray: bool) -> tuple[np.ndarray, dict, dict]:
+    """2 s of a v2 stub's stamped thrust, with or without a stray node pushing 1e9 N at 100 Hz, unstamped
+    and stamped half a tick off the ticks; the vehicle's final state and the figures."""
+    with harness() as h:
+        simulator = h.simulator(diagnostics_rate=50.0)
+        h.add(StubController(thrust=[4.0] * 6, hold_gain=10.0, context=h.context, namespace="iauv", stamped=True))
+        recorder = h.add(Recorder(h.context, {"diagnostics": (DiagnosticArray, RELIABLE)}))
+        if stray:
+            push = recorder.create_publisher(Float64MultiArray, "thrusters/command", RELIABLE)
+            rogue = recorder.create_publisher(ThrusterCommand, "thrusters/command_stamped", RELIABLE)
+            off_tick = ThrusterCommand(thrust=[1e9] * 6)
+            off_tick.header.stamp.nanosec = 5_000_000
+            recorder.create_timer(0.01, lambda: push.publish(Float64MultiArray(data=[1e9] * 6)))
+            recorder.create_timer(0.01, lambda: rogue.publish(off_tick))
+        assert wait_for(lambda: simulator.count_publishers("/iauv/arm/command") > 0)
         run_simulator(simulator, 2.0)
-        assert simulator.gate.missed_ticks >= 95
-        assert simulator.model.time == pytest.approx(2.0, abs=0.011)
+        values = {kv.key: kv.value for kv in recorder.get("diagnostics")[-1].status[0].values}
+        state = simulator.model.vehicle_state()
+        return np.concatenate([state.position, state.orientation]), simulator.gate.timing()["refused"], values
+
+
+def test_a_stray_publisher_of_thrust_cannot_take_the_vehicle_over() -> None:
+    """A v2 stack's stamped thrust drives the vehicle; unstamped commands are then refused and counted,
+    wrong stamps too, and the second publisher on a command topic is reported: the vehicle moves exactly
+    as without the stray publisher (lockstep, same seed)."""
+    alone, _, _ = drive_with_stray_publishers(stray=False)
+    disturbed, refused, values = drive_with_stray_publishers(stray=True)
+    assert disturbed.tolist() == alone.tolist()
+    assert refused.get("thrusters unstamped while stamped thrust commands drive the thrusters", 0) > 50
+    assert refused.get("thrusters foreign stamp", 0) > 50
+    assert int(values["publishers thrusters/command_stamped"]) == 2
+
+
+def test_sensor_stamps_can_be_offset_from_the_tick() -> None:
+    with harness() as h:
+        simulator = h.simulator(**{"sensors.stamp_offset": 0.003})
+        h.add(StubController(context=h.context, namespace="iauv"))
+        recorder = h.add(Recorder(h.context, {"imu/data": SENSORS["imu/data"], "joint_states": SENSORS["joint_states"]}))
+        assert wait_for(lambda: simulator.count_publishers("/iauv/arm/command") > 0)
+        run_simulator(simulator, 0.5)
+        wait_for(lambda: False, timeout=0.3)
+        ticks = {stamp_ns(m) for m in recorder.get("joint_states")}
+        imu = sorted(stamp_ns(m) for m in recorder.get("imu/data"))
+        assert imu[0] == 0 and all(s + 3_000_000 in ticks for s in imu[1:])
 
 
 BAD_COMMANDS = [
@@ -253,7 +319,8 @@ BAD_COMMANDS = [
 
 def test_bad_commands_are_rejected_counted_and_never_reach_the_state() -> None:
     with harness() as h:
-        simulator = h.simulator(lockstep_wait_for_peers=False, lockstep_timeout=0.01, diagnostics_rate=50.0)
+        simulator = h.simulator(diagnostics_rate=50.0)
+        stub = h.add(StubController(arm_effort=3.0, context=h.context, namespace="iauv"))
         recorder = h.add(
             Recorder(h.context, {"diagnostics": (DiagnosticArray, RELIABLE), "joint_states": (JointState, RELIABLE)})
         )
@@ -263,18 +330,13 @@ def test_bad_commands_are_rejected_counted_and_never_reach_the_state() -> None:
             "gripper/command": recorder.create_publisher(JointState, "gripper/command", RELIABLE),
         }
         assert wait_for(lambda: all(p.get_subscription_count() > 0 for p in publishers.values()))
-        good = JointState(name=ARM, effort=[3.0] * 7)
-        publishers["arm/command"].publish(good)
-        assert wait_for(lambda: float(simulator.arm_effort[0]) == 3.0)
-        for topic, message, _ in BAD_COMMANDS:
-            publishers[topic].publish(message)
-        expected = {f"rejected {topic}: {kind}" for topic, _, kind in BAD_COMMANDS}
-        assert wait_for(lambda: len(simulator.rejected) == len(BAD_COMMANDS))
+        stub.before_answer = lambda: [publishers[topic].publish(message) for topic, message, _ in BAD_COMMANDS]
         run_simulator(simulator, 1.0)
         wait_for(lambda: False, timeout=0.2)
-        assert simulator.arm_effort.tolist() == [3.0] * 7  # the last valid command holds
+        expected = {f"rejected {topic}: {kind}" for topic, _, kind in BAD_COMMANDS}
         assert np.all(np.isfinite(simulator.model.core.q())) and np.all(np.isfinite(simulator.model.core.v()))
-        assert np.all(np.isfinite(simulator.thrust)) and simulator.thrust.size == 6
         final = {kv.key: kv.value for kv in recorder.get("diagnostics")[-1].status[0].values}
-        assert all(int(final[key]) == 1 for key in expected), final
+        ticks = int(final["ticks"])
+        assert all(int(final[key]) >= ticks - 2 for key in expected), final  # one of each, every tick
+        assert int(final["unanswered_ticks"]) == 0  # the stub's valid commands answered every tick
         assert recorder.get("joint_states")[-1].effort[0] == pytest.approx(3.0)  # applied, after the rate limit

@@ -4,37 +4,38 @@ torques), which is test scaffolding and not the stack's controllers."""
 
 from __future__ import annotations
 
-import copy
 import math
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from iauv_sim.parameters import load_config
-from iauv_sim.physics.model import IAUVModel, ObjectDescription, PhysicsOptions, RigidBodyState, object_description
+from iauv_sim.config import Robot
+from iauv_sim.physics.model import IAUVModel, PhysicsOptions, RigidBodyState
+from tests.support.configuration import object_model, robot, robot_tree
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 ZERO3 = np.zeros(3)
 
 
 def robot_parameters() -> dict[str, Any]:
-    return copy.deepcopy(load_config("iauv")["robot"])
-
-
-def object_parameters() -> ObjectDescription:
-    return object_description(load_config("object")["object"])
+    """The robot's parameters as a mapping a test may change (then Robot.model_validate it)."""
+    return robot_tree()
 
 
 def make_model(
-    robot: dict[str, Any] | None = None,
+    robot_config: Robot | dict[str, Any] | None = None,
     manipulator: bool = True,
     check_coefficients: bool = True,
     **options: Any,
 ) -> IAUVModel:
+    if robot_config is None:
+        robot_config = robot()
+    elif isinstance(robot_config, dict):
+        robot_config = Robot.model_validate(robot_config)
     return IAUVModel(
-        robot or robot_parameters(),
-        object_parameters(),
+        robot_config,
+        object_model(),
         PhysicsOptions(**options),
         manipulator=manipulator,
         check_coefficients=check_coefficients,
@@ -47,12 +48,12 @@ def at_rest(position: np.ndarray | None = None) -> RigidBodyState:
     )
 
 
-def finger_closing_angles(robot: dict[str, Any], object_radius: float) -> tuple[float, float]:
+def finger_closing_angles(robot_config: Robot, object_radius: float) -> tuple[float, float]:
     """Finger joint angles putting the fingertip sphere on a coaxial cylinder with its tip frame's x axis
     along the inward normal: theta8 + theta9 = -pi/4 (the 45 deg tip frame), radial reach r_c + r_f."""
-    gripper = robot["gripper"]
-    length = float(gripper["phalanx_length"])
-    reach = object_radius + float(gripper["fingertip_radius"]) - float(gripper["hand_radius"])
+    gripper = robot_config.gripper
+    length = gripper.phalanx_length
+    reach = object_radius + gripper.fingertip_radius - gripper.hand_radius
     theta8 = math.asin((reach + length * math.sin(math.pi / 4)) / length)
     return theta8, -math.pi / 4 - theta8
 
@@ -73,16 +74,16 @@ class GraspScenario:
         self.joints[8::2] = theta9
         # Planar finger: tip radial coordinate r + l sin(t8) + l sin(t8 + t9), so a radial force -f needs
         # tau = J^T f = -f l [cos t8 + cos(t8 + t9), cos(t8 + t9)].
-        length = float(model.robot["gripper"]["phalanx_length"])
+        length = model.robot.gripper.phalanx_length
         self.finger_torques = np.tile(
             -grip * length * np.array([math.cos(theta8) + math.cos(theta8 + theta9), math.cos(theta8 + theta9)]), 3
         )
         model.set_state(at_rest(), self.joints, None, at_rest())
         self.object_position = self._grasp_point()
         model.set_state(at_rest(), self.joints, None, at_rest(self.object_position))
-        thrusters = model.robot["thrusters"]
-        positions = np.asarray(thrusters["positions"], float).reshape(-1, 3)
-        directions = np.asarray(thrusters["directions"], float).reshape(-1, 3)
+        thrusters = model.robot.thrusters
+        positions = np.asarray(thrusters.positions, float).reshape(-1, 3)
+        directions = np.asarray(thrusters.directions, float).reshape(-1, 3)
         self.arm_stiffness = np.array([300.0, 300.0, 30.0, 200.0, 30.0, 60.0, 10.0])
         self.arm_damping = np.array([40.0, 40.0, 2.0, 25.0, 2.0, 5.0, 1.0])
         self.allocation = np.linalg.inv(np.vstack([directions.T, np.cross(positions, directions).T]))
@@ -133,12 +134,10 @@ class GraspScenario:
             self.model.advance(tick)
 
 
-def grasp_robot() -> dict[str, Any]:
+def grasp_robot() -> Robot:
     """The robot with its hand coaxial with link 7 (gripper.mount_angle 0), so that with the arm at q = 0
     the hand points straight down over the upright object, as GraspScenario assumes."""
-    robot = robot_parameters()
-    robot["gripper"]["mount_angle"] = 0.0
-    return robot
+    return robot(gripper={"mount_angle": 0.0})
 
 
 def grasp_model(**options: Any) -> tuple[IAUVModel, GraspScenario]:

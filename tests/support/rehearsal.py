@@ -14,26 +14,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from iauv_control.arm_controller_node import arm_motion, clik_gains
+from iauv_common.contract import ENDED_PHASES, Phase
 from iauv_control.arm_reference import ArmReference
 from iauv_control.clik import Clik
 from iauv_control.grasp_targets import grasp_geometry
-from iauv_control.robot_model import RobotModel
-from iauv_control.ros_support import load_defaults
 from iauv_control.trajectory import SpeedProfile
-from iauv_perception.grasp_planner import PlannerConfig, plan_grasp
+from iauv_mission.phases import Observation, PhaseMachine, hand_measures
+from iauv_perception.grasp_planner import plan_grasp
 from iauv_perception.surfaces import cylinder
-from iauv_tools.mission.phases import (
-    ABORTED,
-    COMPLETED,
-    GRASPING,
-    PHASES,
-    Observation,
-    PhaseMachine,
-    PhaseSettings,
-    hand_measures,
-)
-from tests.support.physics import make_model
+from tests.support.configuration import control, object_model, planner, robot_model, sequencer, simulator
 
 
 @dataclass
@@ -68,29 +57,24 @@ def rehearse(
     period: float = 0.01,
     max_range: float = 1.7,
 ) -> Rehearsal:
-    control = load_defaults("iauv_control", "control")
+    config = control(arm=arm_overrides or {})
     if grip_delay is None:  # the fingers close from close_delay for close_time, then squeeze
-        g = control["gripper"]
-        grip_delay = float(g["close_delay"]) + float(g["close_time"]) + float(g["squeeze_time"])
-    a = {**control["arm"], **(arm_overrides or {})}
-    robot = RobotModel(make_model().description.urdf)
-    gains = clik_gains(a)
-    motion = arm_motion(a)
-    reference = ArmReference(robot, Clik(robot, gains, "palm"), motion, period)
-    obj = load_defaults("iauv_sim", "object")["object"]
-    surface = cylinder(float(obj["radius"]), float(obj["length"]))
-    planner = load_defaults("iauv_perception", "perception")["planner"]
-    plan = plan_grasp(surface, np.asarray(planner["initial_candidates"], float).reshape(3, 3), config=PlannerConfig())
-    grasp = grasp_geometry(plan.positions, plan.normals, float(control["gripper"]["fingertip_radius"]), robot.fingers)
-    settings = PhaseSettings(**{k: v for k, v in (phase_overrides or {}).items()})
-    machine = PhaseMachine(settings)
-    profile = SpeedProfile(
-        speed, float(control["reference"]["acceleration_time"]), float(control["reference"]["jerk_fraction"])
-    )
+        g = config.gripper
+        grip_delay = g.close_delay + g.close_time + g.squeeze_time
+    robot = robot_model()
+    motion = config.arm.motion()
+    reference = ArmReference(robot, Clik(robot, config.arm.clik_gains(), "palm"), motion, period)
+    obj = object_model()
+    surface = cylinder(obj.radius, obj.length)
+    settings = planner()
+    plan = plan_grasp(surface, np.asarray(settings.initial_candidates, float).reshape(3, 3), settings)
+    grasp = grasp_geometry(plan.positions, plan.normals, robot.fingertip_radius, robot.fingers)
+    machine = PhaseMachine(sequencer(phases=phase_overrides or {}).phases)
+    profile = SpeedProfile(speed, config.reference.acceleration_time, config.reference.jerk_fraction)
     world_from_object = pin.SE3(np.eye(3), np.array([object_xy[0], object_xy[1], object_z]))
     q = robot.configuration({f"arm_joint_{k + 1}": v for k, v in enumerate(motion.rest)})
-    camera_info = load_defaults("iauv_sim", "scenario")["sensors"]["camera"]
-    fov, aspect = float(camera_info["horizontal_fov"]), float(camera_info["height"]) / float(camera_info["width"])
+    camera_info = simulator().sensors.camera
+    fov, aspect = camera_info.horizontal_fov, camera_info.height / camera_info.width
     arm = [robot.q_index[f"arm_joint_{k}"] for k in range(1, 8)]
     lower, upper = robot.lower[arm], robot.upper[arm]
     errors: dict[str, float] = {}
@@ -117,7 +101,7 @@ def rehearse(
         )
         q = target.q
         flange = robot.placement(q, "arm_flange")
-        name = PHASES[phase]
+        name = phase.name
         errors[name] = max(errors.get(name, 0.0), float(np.linalg.norm(flange.translation - target.flange.translation)))
         margin = min(margin, float(np.min(np.minimum(robot.arm_positions(q) - lower, upper - robot.arm_positions(q)))))
         camera = world_from_base * robot.placement_in_base(q, "camera_optical")
@@ -127,31 +111,34 @@ def rehearse(
         palm_base = robot.placement_in_base(q, "palm")
         palm_in_object = world_from_object.actInv(world_from_base * palm_base)
         measures = hand_measures(palm_in_object, grasp, motion.safety_height)
-        gripped = phase == GRASPING and now - machine.phase_start >= grip_delay
-        if phase == GRASPING and reference.turned is not None:
+        gripped = phase == Phase.GRASPING and now - machine.phase_start >= grip_delay
+        if phase == Phase.GRASPING and reference.turned is not None:
             offset = palm_in_object.translation - reference.turned.palm.translation
             grasp_offset = max(grasp_offset, float(np.hypot(offset[0], offset[1])))
         frame = k % 10 == 0
+        palm_world = world_from_base * palm_base
         observation = Observation(
             time=now,
-            pose_valid=visible if frame else None,
+            frames_seen=(visible,) if frame else (),
             palm_to_object=measures.distance,
             axis_angle=measures.axis_angle,
             axis_offset=measures.axis_offset,
             height_error=measures.height_error,
-            finger_forces=(10.0, 10.0, 10.0) if gripped or phase > GRASPING else (0.0, 0.0, 0.0),
-            force_setpoint=10.0,
+            finger_forces=(10.0, 10.0, 10.0) if gripped or phase > Phase.GRASPING else (0.0, 0.0, 0.0),
+            grip_force=10.0,
             palm_to_carry=float(np.linalg.norm(palm_base.translation - motion.carry_position)),
+            palm_height=float(palm_world.translation[2]),
+            depth_error=0.0,
         )
         seen_object = seen_object or (frame and visible)
         machine.step(observation)
-        if machine.phase == GRASPING and at_grasp is None:
+        if machine.phase == Phase.GRASPING and at_grasp is None:
             at_grasp = float(world_from_object.translation[0] - (world_from_base * robot.base_to_arm).translation[0])
         if frame:
             samples.append(
                 {
                     "time": now,
-                    "phase": PHASES[machine.phase],
+                    "phase": machine.phase.name,
                     "q": robot.arm_positions(q).tolist(),
                     "palm": (world_from_base * palm_base).translation.tolist(),
                     "visible": visible,
@@ -159,8 +146,7 @@ def rehearse(
                     "clik_error": float(np.linalg.norm(flange.translation - target.flange.translation)),
                 }
             )
-        if machine.phase in (COMPLETED, ABORTED):
+        if machine.phase in ENDED_PHASES:
             break
-    return Rehearsal(
-        machine.history, PHASES[machine.phase], errors, margin, seen_until, at_grasp, grasp_offset, samples
-    )
+    history = [(t, p.name, r) for t, p, r in machine.history]
+    return Rehearsal(history, machine.phase.name, errors, margin, seen_until, at_grasp, grasp_offset, samples)

@@ -1,25 +1,31 @@
 """The smallest lockstep client of the contract: answers every tick with fixed commands, or with a PD
 holding the joints where the first tick found them (a command that depends on the state).
 
-Run as a script (`python -m tests.support.stub_controller [--arm-effort E]`) or use StubController in
-process. It subscribes to joint_states and publishes the three commands with the tick's stamp.
+It speaks contract v1 by default (unstamped thrusters/command, stamped JointState efforts: what a
+three-line stub of a third party does) and v2 with `stamped` (thrusters/command_stamped). Run it as a
+script (`python -m tests.support.stub_controller [--arm-effort E] [--stamped]`) or use StubController
+in process. `before_answer` (a callable) runs before each tick's answer: tests use it to send bad
+commands first.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-ARM = [f"arm_joint_{k}" for k in range(1, 8)]
-FINGERS = [f"finger_{f}_joint_{k}" for f in (1, 2, 3) for k in (1, 2)]
-RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+from iauv_common import contract
+from iauv_common.contract import ARM_JOINTS, FINGER_JOINTS
+from iauv_common.ros.qos import RELIABLE
+from iauv_msgs.msg import ThrusterCommand
+
+ARM, FINGERS = list(ARM_JOINTS), list(FINGER_JOINTS)
 
 
 class StubController(Node):
@@ -29,17 +35,23 @@ class StubController(Node):
         arm_effort: float = 0.0,
         gripper_effort: float = 0.0,
         hold_gain: float = 0.0,
+        stamped: bool = False,
         **node_options: object,
     ) -> None:
         super().__init__("stub_controller", **node_options)
         self.hold_gain = hold_gain
         self.hold: dict[str, float] | None = None
-        self.thrust = Float64MultiArray(data=thrust or [0.0] * 6)
+        self.thrust = list(thrust or [0.0] * 6)
         self.arm_effort, self.gripper_effort = arm_effort, gripper_effort
-        self.thrust_pub = self.create_publisher(Float64MultiArray, "thrusters/command", RELIABLE)
-        self.arm_pub = self.create_publisher(JointState, "arm/command", RELIABLE)
-        self.gripper_pub = self.create_publisher(JointState, "gripper/command", RELIABLE)
-        self.create_subscription(JointState, "joint_states", self.on_tick, RELIABLE)
+        self.stamped = stamped
+        self.before_answer: Callable[[], object] | None = None
+        if stamped:
+            self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, RELIABLE)
+        else:
+            self.thrust_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, RELIABLE)
+        self.arm_pub = self.create_publisher(JointState, contract.ARM_COMMAND, RELIABLE)
+        self.gripper_pub = self.create_publisher(JointState, contract.GRIPPER_COMMAND, RELIABLE)
+        self.create_subscription(JointState, contract.JOINT_STATES, self.on_tick, RELIABLE)
         self.ticks = 0
 
     def effort(self, state: JointState, joints: list[str], constant: float) -> list[float]:
@@ -53,7 +65,12 @@ class StubController(Node):
         ]
 
     def on_tick(self, state: JointState) -> None:
-        self.thrust_pub.publish(self.thrust)
+        if self.before_answer is not None:
+            self.before_answer()
+        if self.stamped:
+            self.thrust_pub.publish(ThrusterCommand(header=state.header, thrust=self.thrust))
+        else:
+            self.thrust_pub.publish(Float64MultiArray(data=self.thrust))
         self.arm_pub.publish(JointState(header=state.header, name=ARM, effort=self.effort(state, ARM, self.arm_effort)))
         self.gripper_pub.publish(
             JointState(header=state.header, name=FINGERS, effort=self.effort(state, FINGERS, self.gripper_effort))
@@ -64,9 +81,10 @@ class StubController(Node):
 def main(argv: list[str]) -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--arm-effort", type=float, default=0.0)
+    parser.add_argument("--stamped", action="store_true", help="contract v2: stamped thrust")
     arguments, ros_args = parser.parse_known_args(argv)
     rclpy.init(args=ros_args)
-    node = StubController(arm_effort=arguments.arm_effort)
+    node = StubController(arm_effort=arguments.arm_effort, stamped=arguments.stamped)
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -373,14 +373,16 @@ class Simulator(Node):
         """Before tick 0 (docs/interfaces.md, "Start-up"): the handshake, or contract v1's peers and settle."""
         c = self.config
         waited = time.monotonic()
-        topics = [self.resolve_topic_name(t) for t in c.lockstep_commands]
+        # each lockstep actuator's topics: the thrusters answer on either of theirs (v1 or v2)
+        alternatives = {contract.THRUST_COMMAND: (contract.THRUST_COMMAND, contract.THRUST_COMMAND_STAMPED)}
+        actuators = [[self.resolve_topic_name(t) for t in alternatives.get(a, (a,))] for a in c.lockstep_commands]
         while self.context.ok() and not self.stop_requested.is_set():
             handshake = c.startup == "handshake" or (
                 c.startup == "auto" and self.count_publishers(self.resolve_topic_name(contract.STACK_READY)) > 0
             )
             if handshake and self.stack_ready is not None and self.stack_ready.ready:
                 return
-            missing = [t for t in topics if self.count_publishers(t) == 0]
+            missing = [t[0] for t in actuators if not any(self.count_publishers(name) for name in t)]
             if not handshake and (not c.lockstep_wait_for_peers or c.stepping == "realtime" or not missing):
                 break
             if time.monotonic() - waited > 5.0:

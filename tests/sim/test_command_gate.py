@@ -1,0 +1,142 @@
+"""iauv_sim.command_gate: which command answers which tick, late, foreign and duplicate commands, silent
+actuators and their safe state, and the timing figures."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from iauv_sim.command_gate import ACTUATORS, ARM, GRIPPER, THRUSTERS, CommandGate, Refusal
+
+TICK = 10_000_000
+ONE = np.ones(3)
+
+
+def gate(realtime: bool = False, wait: float = 2.0) -> CommandGate:
+    return CommandGate(ACTUATORS, wait, 50 * TICK, TICK, 0.01, realtime=realtime)
+
+
+def answer_all(g: CommandGate, tick: int, value: float = 1.0) -> None:
+    for actuator in ACTUATORS:
+        assert g.offer(actuator, tick, np.full(3, value)) is None
+
+
+def test_a_tick_is_answered_by_the_first_command_stamped_with_it_on_every_actuator() -> None:
+    g = gate()
+    g.open(0)
+    assert g.offer(ARM, 0, ONE) is None
+    assert g.offer(ARM, 0, 2 * ONE) is Refusal.DUPLICATE
+    assert g.offer(GRIPPER, 0, ONE) is None
+
+    def later() -> None:
+        time.sleep(0.05)
+        g.offer(THRUSTERS, 0, ONE)
+
+    threading.Thread(target=later).start()
+    start = time.monotonic()
+    assert g.wait() == []
+    assert time.monotonic() - start < 1.0
+    commands = g.close(0)
+    assert commands[ARM].tolist() == [1.0, 1.0, 1.0]  # the duplicate did not replace it
+    assert g.timing()["unanswered_ticks"] == 0
+
+
+def test_late_and_foreign_commands_answer_nothing_and_never_replace_the_tick_s_command_in_lockstep() -> None:
+    g = gate()
+    g.open(0)
+    answer_all(g, 0)
+    g.close(0)
+    g.open(TICK)
+    assert g.offer(ARM, 0, 9 * ONE) is Refusal.LATE  # answers the previous tick
+    assert g.offer(ARM, 5 * TICK, 9 * ONE) is Refusal.FOREIGN  # a tick that never was
+    assert g.offer(ARM, 12345, 9 * ONE) is Refusal.FOREIGN  # not a tick's stamp
+    answer_all(g, TICK, 2.0)
+    assert g.wait() == []
+    assert g.close(TICK)[ARM].tolist() == [2.0, 2.0, 2.0]
+    refused = g.timing()["refused"]
+    assert refused == {"arm late": 1, "arm foreign stamp": 2}
+
+
+def test_unstamped_thrust_answers_until_a_stamped_thrust_command_is_seen() -> None:
+    """Contract v1's unstamped thrusters/command still drives a v1 stack; once stamped thrust commands
+    come, a stray unstamped publisher cannot take the vehicle over."""
+    g = gate()
+    g.open(0)
+    assert g.offer(THRUSTERS, None, ONE) is None
+    assert g.offer(THRUSTERS, None, 5 * ONE) is Refusal.DUPLICATE
+    g.close(0)
+    g.open(TICK)
+    assert g.offer(THRUSTERS, TICK, 2 * ONE) is None
+    assert g.offer(THRUSTERS, None, 1e9 * ONE) is Refusal.UNSTAMPED
+    assert g.close(TICK)[THRUSTERS].tolist() == [2.0, 2.0, 2.0]
+
+
+def test_a_silent_actuator_is_no_longer_waited_for_and_reaches_its_safe_state() -> None:
+    g = CommandGate(ACTUATORS, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
+    for k in range(6):
+        g.open(k * TICK)
+        g.offer(ARM, k * TICK, ONE)
+        g.offer(GRIPPER, k * TICK, ONE)
+        if k == 0:
+            g.offer(THRUSTERS, 0, ONE)
+        start = time.monotonic()
+        missing = g.wait()
+        waited = time.monotonic() - start
+        commands = g.close(k * TICK)
+        if k == 1:
+            assert missing == [THRUSTERS] and waited >= 0.04
+        if k >= 2:
+            assert missing == [] and waited < 0.04  # the silent thrusters are not waited for
+        if k >= 3:
+            assert commands[THRUSTERS] is None  # silent for the command timeout: the safe state
+    assert g.in_safe_state(5 * TICK) == [THRUSTERS]
+    g.open(6 * TICK)
+    g.offer(THRUSTERS, 6 * TICK, ONE)  # it answers again
+    assert g.timing()["silent"] == []
+
+
+def test_when_every_actuator_is_silent_a_tick_waits_for_any_of_them() -> None:
+    g = CommandGate(ACTUATORS, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
+    g.open(0)
+    assert g.wait() == list(ACTUATORS)
+    g.close(0)
+    g.open(TICK)
+    start = time.monotonic()
+    g.wait()
+    assert time.monotonic() - start >= 0.04
+
+
+def test_in_realtime_a_late_command_is_taken_when_it_is_the_newest() -> None:
+    g = gate(realtime=True)
+    g.open(0)
+    answer_all(g, 0)
+    g.close(0)
+    g.open(TICK)
+    g.close(TICK)  # stepped before its commands came
+    g.open(2 * TICK)
+    assert g.offer(ARM, TICK, 3 * ONE) is Refusal.LATE
+    assert g.offer(ARM, 0, 4 * ONE) is Refusal.LATE  # older than the one taken: not taken
+    assert g.close(2 * TICK)[ARM].tolist() == [3.0, 3.0, 3.0]
+    timing = g.timing()
+    assert timing["unanswered_ticks"] == 2
+    # at 20 ms the arm's command was one tick old, the others' (from tick 0) two
+    assert timing["age"]["max"] == pytest.approx(0.02)
+
+
+def test_the_timing_figures_measure_latency_after_the_tick_s_joint_states() -> None:
+    g = gate()
+    g.open(0, wall=100.0)
+    for actuator in ACTUATORS:
+        g.offer(actuator, 0, ONE, wall=100.004)
+    g.close(0)
+    g.open(TICK, wall=100.02)
+    for actuator in ACTUATORS:
+        g.offer(actuator, TICK, ONE, wall=100.035)
+    g.close(TICK)
+    timing = g.timing()
+    assert timing["latency"]["max"] == pytest.approx(0.015)
+    assert timing["ticks_answered_in_time"] == 1  # 15 ms is more than the 10 ms period
+    assert timing["jitter"]["max"] == pytest.approx(0.01)
