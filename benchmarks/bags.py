@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from iauv_tools.bag_read import iter_messages, summarise
+from iauv_tools.bags.read import iter_messages, summarise
 from iauv_tools.environment import REPO
 
 IAUV = str(REPO / "scripts" / "iauv")

@@ -171,10 +171,18 @@ def add_bench(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--list", action="store_true", help="list the benchmarks")
 
 
+def add_docs(sub: argparse._SubParsersAction) -> None:
+    sub.add_parser(
+        "docs",
+        help="regenerate docs/parameters.md from the parameter schemas",
+        description="Write docs/parameters.md from the schemas and the shipped parameter files.",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="scripts/iauv", description=DESCRIPTION)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for add in (add_mission, add_test, add_run, add_exec, add_record, add_replay, add_bag, add_report, add_bench):
+    for add in (add_mission, add_test, add_run, add_exec, add_record, add_replay, add_bag, add_report, add_bench, add_docs):
         add(sub)
     return parser

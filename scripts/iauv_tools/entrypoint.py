@@ -18,6 +18,7 @@ MODULE_COMMANDS = {
     "bag": "iauv_tools.bags.info",
     "report": "iauv_tools.report",
     "bench": "iauv_tools.bench",
+    "docs": "iauv_tools.parameter_docs",
 }
 
 

@@ -10,7 +10,7 @@ from mcap.reader import make_reader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from iauv_tools.bag_read import BagError, bag_files, iter_messages, summarise
+from iauv_tools.bags.read import BagError, bag_files, iter_messages, summarise
 
 CHUNKS, PER_CHUNK = 8, 50
 

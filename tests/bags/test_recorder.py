@@ -16,8 +16,8 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
 
-from iauv_tools.bag_format import stack_typestore
-from iauv_tools.bag_read import iter_messages, summarise
+from iauv_common.message_definitions import stack_typestore
+from iauv_tools.bags.read import iter_messages, summarise
 from iauv_tools.environment import REPO
 from tests.support.bag_source import TICK, TOPICS, tick_of
 

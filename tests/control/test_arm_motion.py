@@ -84,7 +84,7 @@ def test_joint_pid_gains_scale_with_inertia_and_respect_the_floor_and_saturation
 def test_the_task_rehearsed_kinematically_completes_at_the_papers_speeds(speed: float) -> None:
     result = rehearse(speed)
     assert result.final_phase == "COMPLETED", result.phases
-    assert [p for _, p, _ in result.phases] == [1, 2, 3, 4, 5, 6]
+    assert [p for _, p, _ in result.phases] == ["NAVIGATION", "TRACKING", "POSITIONING", "GRASPING", "LIFTING", "COMPLETED"]
     assert result.grasp_offset < 0.01  # the palm stays within 1 cm of its grasp pose while the fingers close
     assert result.clik_error["GRASPING"] < 0.005 and result.clik_error["POSITIONING"] < 0.02
     assert result.limit_margin > 0.05  # no joint reference at its limit

@@ -11,41 +11,26 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from iauv_common.contract import FINGER_JOINTS, FINGERS
+from iauv_common.robot_model import RobotModel
 from iauv_control import finger_kinematics as fk
-from iauv_control.finger_control import FingerForceController, FingerGains
-from iauv_control.gripper_controller_node import GRAVITY
-from iauv_control.robot_model import FINGER_JOINTS, FINGERS, RobotModel
-from iauv_control.ros_support import load_defaults
+from iauv_control.finger_control import FingerForceController
 from iauv_control.trajectory import blend
+from tests.support import configuration
 from tests.support.physics import grasp_model
 
 PERIOD = 0.01  # [s] the controllers' tick
 
 
-def gains(settings: dict) -> FingerGains:
-    return FingerGains(
-        *(
-            float(settings[k])
-            for k in (
-                "apparent_mass",
-                "stiffness",
-                "damping",
-                "force_proportional",
-                "force_integral",
-                "force_limit",
-                "contact_threshold",
-                "torque_limit",
-            )
-        )
-    )
-
-
 @pytest.mark.parametrize("setpoint", [5.0, 15.0])  # 15 N: the configured setpoint
 def test_each_finger_reaches_its_force_setpoint_within_five_percent_and_never_the_limit(setpoint: float) -> None:
-    settings = load_defaults("iauv_control", "control")["gripper"]
+    control = configuration.control()
+    settings = control.gripper
+    gravity = np.array([0.0, 0.0, -control.vehicle.gravity])
     model, scenario = grasp_model()
     robot = RobotModel(model.description.urdf)
-    controllers = [FingerForceController(robot.fingers, gains(settings)) for _ in FINGERS]
+    gains = settings.finger_gains(robot.finger_effort_limit)
+    controllers = [FingerForceController(robot.fingers, gains) for _ in FINGERS]
     q0 = model.joint_positions()
     targets, approach = [], []
     for k in range(3):
@@ -53,9 +38,9 @@ def test_each_finger_reaches_its_force_setpoint_within_five_percent_and_never_th
         direction = fk.fingertip_angle(angles, robot.fingers)
         unit = np.array([np.cos(direction), np.sin(direction)])
         approach.append(unit)
-        targets.append(fk.fingertip_position(angles, robot.fingers) + float(settings["reach_beyond"]) * unit)
+        targets.append(fk.fingertip_position(angles, robot.fingers) + settings.reach_beyond * unit)
     forces, peak = [], 0.0
-    touch, squeeze = float(settings["touch_force"]), float(settings["squeeze_time"])
+    touch, squeeze = settings.touch_force, settings.squeeze_time
     for tick in range(300):  # 3 s
         lam, _ = blend(tick * PERIOD, squeeze)
         wanted = lam * touch + (1.0 - lam) * setpoint
@@ -65,7 +50,7 @@ def test_each_finger_reaches_its_force_setpoint_within_five_percent_and_never_th
         v = np.zeros(robot.model.nv)
         for i, name in enumerate(FINGER_JOINTS):
             v[robot.v_index[name]] = rates[7 + i]
-        mass, bias = robot.mass_matrix(q), robot.bias(q, v, GRAVITY)
+        mass, bias = robot.mass_matrix(q), robot.bias(q, v, gravity)
         wrenches = model.fingertip_wrenches()
         torques = []
         for k in range(3):
@@ -75,7 +60,7 @@ def test_each_finger_reaches_its_force_setpoint_within_five_percent_and_never_th
             command = controllers[k].update(
                 angles,
                 angle_rates,
-                mass[np.ix_(index, index)] + np.eye(2) * float(settings["armature"]),
+                mass[np.ix_(index, index)] + np.eye(2) * settings.armature,
                 bias[index],
                 targets[k],
                 np.zeros(2),
@@ -96,4 +81,4 @@ def test_each_finger_reaches_its_force_setpoint_within_five_percent_and_never_th
     settled = forces[-50:].mean(axis=0)  # the last half second
     print(f"setpoint {setpoint} N: settled normal forces {settled} N, peak {peak:.2f} N")
     assert np.all(np.abs(settled - setpoint) <= 0.05 * setpoint)
-    assert peak <= float(settings["force_limit"])
+    assert peak <= settings.force_limit

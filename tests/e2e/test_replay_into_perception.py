@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from iauv_tools.bag_format import stack_typestore
-from iauv_tools.bag_read import iter_messages
+from iauv_common.message_definitions import stack_typestore
+from iauv_tools.bags.read import iter_messages
 from iauv_tools.environment import INSTALL
 from tests.support.missions import IAUV, MissionRunner
 

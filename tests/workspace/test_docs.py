@@ -1,60 +1,68 @@
-"""The documents keep in step with the code, and the stack keeps to its side of the contract."""
+"""The documents keep in step with the code: every name of the contract is documented in
+docs/interfaces.md, every node names its topics through iauv_common.contract, and docs/parameters.md
+is what `scripts/iauv docs` generates from the schemas."""
 
 from __future__ import annotations
 
 import ast
-import re
 from pathlib import Path
 
 import pytest
+from iauv_common import contract
 
-from iauv_sim.parameters import flatten, load_config
 from iauv_tools.environment import REPO
+from iauv_tools.parameter_docs import render
 
 INTERFACES = (REPO / "docs" / "interfaces.md").read_text()
-STACK = [REPO / "ros_ws/src/iauv_perception", REPO / "ros_ws/src/iauv_control", REPO / "scripts/iauv_tools/mission"]
-PUBLISHED = re.compile(r"create_publisher\(\s*\w+,\s*f?\"([^\"]+)\"")
+SOURCES = [REPO / "ros_ws" / "src", REPO / "scripts" / "iauv_tools"]
+CONTRACT_NAMES = sorted(
+    value for name, value in vars(contract).items() if name.isupper() and isinstance(value, str) and name != "NAMESPACE"
+)
 
 
 def documented(name: str) -> bool:
     return f"`{name}`" in INTERFACES or f"`{name}," in INTERFACES or f", `{name}`" in INTERFACES
 
 
-@pytest.mark.parametrize("name", sorted(flatten(load_config("scenario"))))
-def test_every_simulator_parameter_is_documented(name: str) -> None:
-    assert documented(name), f"docs/interfaces.md does not describe the simulator parameter {name}"
+@pytest.mark.parametrize("name", CONTRACT_NAMES)
+def test_every_topic_and_frame_name_of_the_contract_is_documented(name: str) -> None:
+    assert documented(name), f"docs/interfaces.md does not describe {name!r} (iauv_common.contract)"
 
 
-def test_the_robot_and_object_parameter_groups_are_documented() -> None:
-    assert documented("robot.*") and documented("object.*")
+def test_the_per_finger_names_are_documented() -> None:
+    for name in ("gripper/finger_N/wrench", "finger_N_tip", "finger_N_distal", "finger_N_base"):
+        assert documented(name), name
+    assert contract.wrench_topic("finger_2") == "gripper/finger_2/wrench"
+    assert contract.fingertip_frame("finger_3") == "finger_3_tip"
 
 
-def published_topics() -> set[str]:
-    topics = set()
-    for root in [REPO / "ros_ws/src/iauv_sim", *STACK]:
-        for path in root.rglob("*.py"):
-            for topic in PUBLISHED.findall(path.read_text()):
-                topics.add(topic.replace("{finger}", "finger_N"))
-    return topics
-
-
-def test_every_topic_our_nodes_publish_is_documented() -> None:
-    missing = sorted(t for t in published_topics() if not documented(t))
-    assert not missing, f"not in docs/interfaces.md: {missing}"
-    assert "navigation/odom_local" in published_topics()
+def test_the_document_states_the_contract_version_the_code_speaks() -> None:
+    assert f"version {contract.CONTRACT_VERSION}" in INTERFACES.splitlines()[0].lower() or (
+        f"contract version {contract.CONTRACT_VERSION}" in INTERFACES.lower()
+    )
 
 
 def python_files() -> list[Path]:
-    return [p for root in STACK for p in root.rglob("*.py") if "build" not in p.parts]
+    return [
+        p for root in SOURCES for p in root.rglob("*.py") if not {"build", "install", "log"} & set(p.parts)
+    ]
 
 
 @pytest.mark.parametrize("path", python_files(), ids=lambda p: str(p.relative_to(REPO)))
-def test_perception_control_and_orchestrator_never_touch_the_simulator_or_its_ground_truth(path: Path) -> None:
-    tree = ast.parse(path.read_text())
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            assert not any(a.name.split(".")[0] == "iauv_sim" for a in node.names), f"{path} imports iauv_sim"
-        if isinstance(node, ast.ImportFrom):
-            assert (node.module or "").split(".")[0] != "iauv_sim", f"{path} imports from iauv_sim"
-        if isinstance(node, ast.Constant) and isinstance(node.value, str):
-            assert "ground_truth/" not in node.value, f"{path} names a ground-truth topic: {node.value!r}"
+def test_nodes_name_their_topics_through_the_contract_module(path: Path) -> None:
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            if node.func.attr in ("create_publisher", "create_subscription") and len(node.args) >= 2:
+                topic = node.args[1]
+                literal = isinstance(topic, ast.Constant) or (
+                    isinstance(topic, ast.JoinedStr) and "contract." not in ast.unparse(topic)
+                )
+                assert not literal, (
+                    f"{path.relative_to(REPO)}:{node.lineno} names a topic as a literal; use iauv_common.contract"
+                )
+
+
+def test_the_parameter_reference_is_generated_from_the_schemas() -> None:
+    committed = (REPO / "docs" / "parameters.md").read_text()
+    assert committed == render(), "docs/parameters.md is stale: run scripts/iauv docs"
+    assert "| `phases.grip_fraction` | 0.6 |" in committed

@@ -15,7 +15,7 @@ from rclpy.context import Context
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 
-from iauv_tools.bag_format import stack_typestore
+from iauv_common.message_definitions import stack_typestore
 from iauv_tools.environment import REPO
 from tests.support.populated import message_class, populated
 

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
+from iauv_common import contract
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -85,7 +86,7 @@ class Replayer(Node):
             self.publishers_by_topic[topic] = self.create_publisher(
                 cls, remaps.get(topic, topic), recorded_qos(offered)
             )
-        self.clock_publisher = self.create_publisher(Clock, "/clock", 10) if clock else None
+        self.clock_publisher = self.create_publisher(Clock, contract.CLOCK, 10) if clock else None
         self.last_clock_ns = -1
 
     def publish(self, message: RecordedMessage) -> None:

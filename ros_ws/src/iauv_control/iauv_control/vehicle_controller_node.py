@@ -66,7 +66,7 @@ class VehicleControllerNode(TickedNode):
         """Whether thrust goes out stamped (contract v2)."""
         mode = self.config.thrust_command
         if mode == "auto":
-            return self.simulator is not None and self.simulator.contract_version >= 2
+            return self.contract_version >= 2
         return mode == "stamped"
 
     def reference(self, now: float) -> VehicleState:

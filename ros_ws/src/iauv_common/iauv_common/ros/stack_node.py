@@ -3,7 +3,8 @@ to, and what happens when that simulator restarts (docs/interfaces.md, "Start-up
 
 Each node publishes its iauv_msgs/Readiness on stack/node_ready (latched): not ready, with what it
 waits for, and ready once it has everything it needs to answer (the robot's description, the grasp
-plan, the simulator's info). A simulator's time that goes back (a new simulator, a reset), or a new
+plan, and the simulator's info when a simulator publishes one). A simulator that publishes no
+simulator/info speaks contract version 1: the node works with it as such, and says so once. A simulator's time that goes back (a new simulator, a reset), or a new
 session on simulator/info, is a restart: the node forgets every stamped input and its own state
 (`on_restart`), logs it, and follows the new time.
 """
@@ -41,8 +42,16 @@ class StackNode(Node):
 
     # -- readiness -------------------------------------------------------------------------------
     def waiting_for(self) -> list[str]:
-        """What the node still needs before it can answer (extended by subclasses)."""
-        return [] if self.simulator is not None else [contract.SIMULATOR_INFO]
+        """What the node still needs before it can answer (extended by subclasses). simulator/info only
+        while some simulator publishes it (contract v2): a v1 simulator publishes none."""
+        if self.simulator is None and self.count_publishers(self.resolve_topic_name(contract.SIMULATOR_INFO)):
+            return [contract.SIMULATOR_INFO]
+        return []
+
+    @property
+    def contract_version(self) -> int:
+        """The simulator's contract version: 1 when it publishes no simulator/info."""
+        return self.simulator.contract_version if self.simulator is not None else 1
 
     def update_readiness(self) -> None:
         """Publish the node's readiness when it changed."""
