@@ -10,16 +10,14 @@ import time
 
 import numpy as np
 
-from iauv_perception.grasp_planner import PlannerConfig, plan_grasp
+from iauv_perception.grasp_planner import plan_grasp
 from iauv_perception.marker_detection import detect_markers
 from iauv_perception.pose_estimation import MarkerModel, estimate_pose
 from iauv_perception.posit import posit
 from iauv_perception.surfaces import cylinder
-from iauv_sim.parameters import load_config
-from iauv_sim.physics.model import object_description
-from iauv_sim.sensors.camera import CameraRenderer, MarkerLayout, parse_camera_config
-from tests.perception.test_pose_on_rendered_images import camera_poses
-from tests.sim.test_camera import scene
+from iauv_sim.sensors.camera import CameraRenderer, intrinsics
+from tests.support.camera_views import camera_poses, scene
+from tests.support.configuration import object_model, planner, simulator
 
 
 def timed(function: object, repeats: int) -> list[float]:
@@ -32,13 +30,11 @@ def timed(function: object, repeats: int) -> list[float]:
 
 
 def run() -> dict[str, float]:
-    obj = object_description(load_config("object")["object"])
-    config = parse_camera_config(load_config("scenario")["sensors"]["camera"])
-    renderer = CameraRenderer(
-        config, MarkerLayout(obj.marker_positions, obj.marker_normals, obj.marker_hues, obj.marker_radius)
-    )
-    markers = MarkerModel(list(obj.marker_names), list(obj.marker_hues), np.asarray(obj.marker_positions))
-    k = config.intrinsics()
+    obj = object_model()
+    config = simulator().sensors.camera
+    renderer = CameraRenderer(config, obj.markers)
+    markers = MarkerModel(list(obj.markers.names), list(obj.markers.hues), obj.markers.position_array)
+    k = intrinsics(config)
     rng = np.random.default_rng(0)
     images = [renderer.render(scene(obj, pose, np.eye(4)), rng) for pose in camera_poses(rng, 40)]
     for image in images[:3]:  # warm-up (OpenCV allocations)
@@ -48,16 +44,17 @@ def run() -> dict[str, float]:
         t for image in images for t in timed(lambda image=image: detect_markers(image, markers.names, markers.hues), 5)
     ]
 
-    points = np.asarray(obj.marker_positions)
+    points = obj.markers.position_array
     rotation, translation = np.eye(3), np.array([0.01, -0.02, 0.4])
     camera = points @ rotation.T + translation
     normalised = camera[:, :2] / camera[:, 2:3]
     posit_times = timed(lambda: posit(points, normalised), 2000)
 
-    surface = cylinder(0.025, 0.06)
+    surface = cylinder(obj.radius, obj.length)
     initial = np.array([[0.025, 0.0, 0.02], [0.0, 0.025, -0.01], [-0.02, -0.015, 0.005]])
-    plan_grasp(surface, initial, config=PlannerConfig())
-    planning = timed(lambda: plan_grasp(surface, initial, config=PlannerConfig()), 50)
+    settings = planner()
+    plan_grasp(surface, initial, settings)
+    planning = timed(lambda: plan_grasp(surface, initial, settings), 50)
     ms = 1e3
     return {
         "POSIT alone, 8 points, median [ms]": float(np.median(posit_times) * ms),

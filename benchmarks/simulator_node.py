@@ -11,19 +11,19 @@ import time
 
 import numpy as np
 
-from iauv_sim.parameters import load_config
-from iauv_sim.physics.model import IAUVModel, object_description
-from iauv_sim.scenario import parse_scenario, place_initial_state
+from iauv_sim.physics.model import IAUVModel
+from iauv_sim.scenario import build_scenario, place_initial_state
+from tests.support.configuration import object_model, robot, simulator
 from tests.support.ros_harness import harness
 
 SIMULATED = 5.0  # [s]
 
 
 def bare_physics(step: float) -> float:
-    settings = load_config("scenario")
-    obj = object_description(load_config("object")["object"])
-    scenario = parse_scenario(settings["scenario"], {**settings["physics"], "step": step}, obj)
-    model = IAUVModel(load_config("iauv")["robot"], obj, scenario.physics)
+    settings = simulator(physics={"step": step})
+    obj = object_model()
+    scenario = build_scenario(settings.scenario, settings.physics, obj)
+    model = IAUVModel(robot(), obj, scenario.physics)
     place_initial_state(model, scenario)
     model.advance(0.5)
     start = time.perf_counter()

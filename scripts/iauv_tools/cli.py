@@ -183,6 +183,17 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="scripts/iauv", description=DESCRIPTION)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for add in (add_mission, add_test, add_run, add_exec, add_record, add_replay, add_bag, add_report, add_bench, add_docs):
+    for add in (
+        add_mission,
+        add_test,
+        add_run,
+        add_exec,
+        add_record,
+        add_replay,
+        add_bag,
+        add_report,
+        add_bench,
+        add_docs,
+    ):
         add(sub)
     return parser

@@ -8,10 +8,11 @@ committed file is not what this module generates.
 from __future__ import annotations
 
 import sys
-from typing import Any, get_args, get_origin
+from typing import Any, get_origin
 
 import yaml
 from iauv_common.parameter_files import merge, package_defaults
+from iauv_common.validation import schema_in
 from pydantic import BaseModel
 
 from iauv_tools import environment
@@ -30,16 +31,6 @@ node started alone takes them as ROS parameters, dotted names for nested keys
 """
 
 
-def schema_of(annotation: Any) -> type[BaseModel] | None:
-    """The schema a field holds, if it holds one (directly or as `Schema | None`)."""
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for argument in get_args(annotation):
-        if isinstance(argument, type) and issubclass(argument, BaseModel):
-            return argument
-    return None
-
-
 def shown(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:g}"
@@ -54,14 +45,18 @@ def rows(schema: type[BaseModel], values: dict[str, Any], prefix: str = "") -> l
     lines = []
     for name, info in schema.model_fields.items():
         path = f"{prefix}{name}"
-        nested = schema_of(info.annotation)
+        nested = schema_in(info.annotation)
         if nested is not None and get_origin(info.annotation) is not dict:
             lines += rows(nested, values.get(name) or {}, f"{path}.")
             continue
         extra = info.json_schema_extra if isinstance(info.json_schema_extra, dict) else {}
         meaning = (info.description or "").replace("|", "\\|")
-        bounds = [f"{symbol} {getattr(m, attr):g}" for m in info.metadata for attr, symbol in
-                  (("ge", "≥"), ("gt", ">"), ("le", "≤"), ("lt", "<")) if getattr(m, attr, None) is not None]
+        bounds = [
+            f"{symbol} {getattr(m, attr):g}"
+            for m in info.metadata
+            for attr, symbol in (("ge", "≥"), ("gt", ">"), ("le", "≤"), ("lt", "<"))
+            if getattr(m, attr, None) is not None
+        ]
         if bounds:
             meaning += f" ({', '.join(bounds)})"
         value = shown(values[name]) if name in values else "—"

@@ -13,13 +13,15 @@ from pathlib import Path
 
 import pytest
 import yaml
+from iauv_common.message_definitions import stack_typestore
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
 
-from iauv_common.message_definitions import stack_typestore
 from iauv_tools.bags.read import iter_messages, summarise
 from iauv_tools.environment import REPO
 from tests.support.bag_source import TICK, TOPICS, tick_of
+
+pytestmark = pytest.mark.process
 
 IAUV = str(REPO / "scripts" / "iauv")
 PERIODIC = {topic: period for topic, (_, _, period) in TOPICS.items()}

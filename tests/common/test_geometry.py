@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.geometry import (
     kinematic_jacobian,
     matrix_to_quaternion,

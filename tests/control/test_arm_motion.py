@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from iauv_common.robot_model import RobotModel
 
 from iauv_control.clik import Clik, ClikGains, perpendicular_basis
 from iauv_control.joint_control import JointPid, JointPidGains
-from iauv_common.robot_model import RobotModel
 from tests.support.configuration import robot_model
 from tests.support.rehearsal import rehearse
 
@@ -84,7 +84,14 @@ def test_joint_pid_gains_scale_with_inertia_and_respect_the_floor_and_saturation
 def test_the_task_rehearsed_kinematically_completes_at_the_papers_speeds(speed: float) -> None:
     result = rehearse(speed)
     assert result.final_phase == "COMPLETED", result.phases
-    assert [p for _, p, _ in result.phases] == ["NAVIGATION", "TRACKING", "POSITIONING", "GRASPING", "LIFTING", "COMPLETED"]
+    assert [p for _, p, _ in result.phases] == [
+        "NAVIGATION",
+        "TRACKING",
+        "POSITIONING",
+        "GRASPING",
+        "LIFTING",
+        "COMPLETED",
+    ]
     assert result.grasp_offset < 0.01  # the palm stays within 1 cm of its grasp pose while the fingers close
     assert result.clik_error["GRASPING"] < 0.005 and result.clik_error["POSITIONING"] < 0.02
     assert result.limit_margin > 0.05  # no joint reference at its limit

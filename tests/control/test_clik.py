@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.robot_model import RobotModel
+
 from iauv_control.clik import Clik, ClikGains, damped_inverse, null_space_projector, quaternion_error
 from tests.support.configuration import robot_model
 

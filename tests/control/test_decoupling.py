@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.contract import FINGERS
 from iauv_common.robot_model import RobotModel
+
 from iauv_control.decoupling import palm_from_fingertips
 from tests.support.configuration import robot_model
 

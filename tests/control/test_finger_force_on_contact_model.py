@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.contract import FINGER_JOINTS, FINGERS
 from iauv_common.robot_model import RobotModel
+
 from iauv_control import finger_kinematics as fk
 from iauv_control.finger_control import FingerForceController
 from iauv_control.trajectory import blend

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.contract import Phase
+
 from iauv_control.object_track import ObjectTrack
 
 FAR = np.diag([0.02**2] * 3 + [0.01**2] * 3)

@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+import pytest
+from iauv_common.ros.qos import RELIABLE
 from nav_msgs.msg import Odometry
 
-from iauv_common.ros.qos import RELIABLE
 from iauv_msgs.msg import MissionPhase
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
 from tests.support.stack_harness import start_stack
+
+pytestmark = pytest.mark.process
 
 CURRENT = [0.1 / np.sqrt(2.0), 0.1 / np.sqrt(2.0), 0.0]  # 0.1 m/s from the quarter, across and along
 

@@ -14,6 +14,8 @@ import pytest
 
 from tests.support.missions import MissionRunner
 
+pytestmark = [pytest.mark.process, pytest.mark.e2e]
+
 
 @pytest.fixture(
     scope="session",
@@ -50,7 +52,19 @@ def test_the_x_error_at_full_speed_is_at_most_two_centimetres(mission: dict[str,
 def test_the_mission_directory_holds_the_bag_logs_and_figures(mission: dict[str, Any]) -> None:
     out: Path = mission["out"]
     assert (out / "bag" / "metadata.yaml").is_file() and list((out / "bag").glob("*.mcap"))
-    assert {p.name for p in (out / "logs").iterdir()} >= {"simulator.log", "navigation.log", "arm_controller.log"}
+    assert {p.name for p in (out / "logs").iterdir()} == {"simulator.log", "stack.log", "recorder.log"}
+    parameters = {"simulator", "object", "navigation", "perception", "control", "sequencer", "stack_node"}
+    assert {p.stem for p in (out / "params").iterdir()} == parameters
     for figure in mission["metrics"]["figures"]:
         assert (out / figure).stat().st_size > 10_000
-    assert json.loads((out / "mission.json").read_text())["phase"] == "COMPLETED"
+    outcome = json.loads((out / "mission.json").read_text())
+    assert outcome["phase"] == mission["metrics"]["final_phase"] == "COMPLETED"
+
+
+def test_every_tick_is_answered_and_no_command_is_refused(mission: dict[str, Any]) -> None:
+    """Lockstep: the stack answers every tick of the simulator (issue 17's dropped tick at 23.39 s is gone)."""
+    timing = json.loads((mission["out"] / "mission.json").read_text())["timing"]
+    assert timing["ticks"] >= 2000 and timing["unanswered_ticks"] == 0
+    assert timing["refused"] == {} and timing["rejected"] == {} and timing["safe_state"] == []
+    assert mission["metrics"]["timing"] == timing
+    assert not mission["metrics"]["warnings"]

@@ -1,4 +1,5 @@
-"""Bad input to `scripts/iauv mission`: a clear error before anything starts."""
+"""Bad input to `scripts/iauv mission`: one clear line per problem, naming the key path, before anything
+starts (issue 17's finding 1: wrong types started the stack and hung it; misspelt keys were ignored)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,8 @@ from pathlib import Path
 import pytest
 
 from iauv_tools.environment import REPO
+
+pytestmark = pytest.mark.process
 
 IAUV = str(REPO / "scripts" / "iauv")
 
@@ -33,10 +36,32 @@ def test_a_missing_config_is_refused(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     "text, message",
     [
-        ("nodes: [unclosed", "not valid YAML"),
+        ("parameters: [unclosed", "not valid YAML at line 1"),
         ("- a list", "expected a mapping"),
-        ("bogus: 1", "unknown sections ['bogus']"),
-        ("mission: {phases: {seen_frame: 3}}", "mission.phases"),
+        ("bogus: 1", "bogus: unknown key; known: ideal_sensors, mission, parameters"),
+        ("parameters: {simulatr: {}}", "parameters.simulatr: unknown key; did you mean simulator?"),
+        ("mission: {wall_timout: 10.0}", "mission.wall_timout: unknown key; did you mean wall_timeout?"),
+        ("mission: {wall_timeout: long}", "mission.wall_timeout: input should be a valid number, got 'long'"),
+        (
+            "parameters: {simulator: {scenario: {curent: [0.1, 0.0, 0.0]}}}",
+            "parameters.simulator.scenario.curent: unknown key; did you mean current?",
+        ),
+        (
+            "parameters: {simulator: {scenario: {current: fast}}}",
+            "parameters.simulator.scenario.current: input should be a valid list, got 'fast'",
+        ),
+        (
+            "parameters: {sequencer: {phases: {seen_frames: two}}}",
+            "parameters.sequencer.phases.seen_frames: input should be a valid integer, got 'two'",
+        ),
+        (
+            "parameters: {control: {gripper: {force_setpoint: 30.0}}}",
+            "touch_force <= force_setpoint <= force_limit",
+        ),
+        (
+            "parameters: {navigation: {datum_latitude: 10.0}}",
+            "parameters.simulator.sensors.gps.datum_latitude (44.095) and parameters.navigation.datum_latitude (10.0)",
+        ),
     ],
 )
 def test_a_malformed_config_is_refused(tmp_path: Path, text: str, message: str) -> None:
@@ -44,6 +69,7 @@ def test_a_malformed_config_is_refused(tmp_path: Path, text: str, message: str) 
     config.write_text(text)
     result = mission("--config", str(config), "--out", str(tmp_path / "out"))
     assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr
     assert not (tmp_path / "out" / "logs").exists()
 
 

@@ -11,14 +11,16 @@ import subprocess
 import time
 from pathlib import Path
 
-import yaml
+import pytest
 
-from iauv_tools.environment import REPO
+from iauv_tools.launch.mission_config import load_mission_config, parameter_file
 from tests.support.missions import IAUV, MissionRunner
 
+pytestmark = [pytest.mark.process, pytest.mark.e2e]
 
-def processes_naming(text: str) -> list[int]:
-    """PIDs of live processes whose command line contains `text`."""
+
+def processes_naming(text: str, *more: str) -> list[int]:
+    """PIDs of live processes whose command line contains `text` (and each of `more`)."""
     found = []
     for entry in Path("/proc").iterdir():
         if not entry.name.isdigit() or int(entry.name) == os.getpid():
@@ -28,7 +30,7 @@ def processes_naming(text: str) -> list[int]:
             state = next(line for line in (entry / "status").read_text().splitlines() if line.startswith("State:"))
         except (OSError, StopIteration):
             continue
-        if text in cmdline and "zombie" not in state:
+        if all(t in cmdline for t in (text, *more)) and "zombie" not in state:
             found.append(int(entry.name))
     return found
 
@@ -78,12 +80,12 @@ def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) ->
 
 def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    mission = start_mission(out, "--quiet")
-    navigation = str(out / "params" / "navigation.yaml")
+    mission = start_mission(out, "--quiet", "--processes", "separate")
+    navigation = ("iauv_perception/navigation ", str(out))
     try:
-        assert wait_for(lambda: processes_naming(navigation) and (out / "logs" / "simulator.log").exists(), 120)
+        assert wait_for(lambda: processes_naming(*navigation) and (out / "logs" / "simulator.log").exists(), 120)
         time.sleep(8.0)
-        for pid in processes_naming(navigation):
+        for pid in processes_naming(*navigation):
             os.kill(pid, signal.SIGKILL)
         _, errors = mission.communicate(timeout=120)
         left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
@@ -96,13 +98,12 @@ def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_p
 
 
 def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
-    """Our simulator started by hand with the settings a mission gives it (config/mission.yaml: the start-up
-    settle that lets every node match, the ideal sensors), and the mission told it is external."""
+    """Our simulator started by hand with the parameters a mission with ideal sensors gives it, and the
+    mission told it is external: the start-up handshake decides the first tick."""
     out = tmp_path / "out"
-    config = yaml.safe_load((REPO / "config" / "mission.yaml").read_text())
-    settings = {**config["nodes"]["simulator"], **config["ideal_sensors"]["simulator"]}
+    config = load_mission_config(None, "ideal", 0.2, 1, None)
     parameters = tmp_path / "simulator.yaml"
-    parameters.write_text(yaml.safe_dump({"/iauv/simulator": {"ros__parameters": settings}}))
+    parameters.write_text(parameter_file(config.parameters["simulator"] | config.parameters["object"]))
     simulator = subprocess.Popen(
         [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
         stdout=subprocess.DEVNULL,

@@ -9,11 +9,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-
+import pytest
 from iauv_common.message_definitions import stack_typestore
+
 from iauv_tools.bags.read import iter_messages
 from iauv_tools.environment import INSTALL
 from tests.support.missions import IAUV, MissionRunner
+
+pytestmark = [pytest.mark.process, pytest.mark.e2e]
 
 POSE = "/iauv/perception/object_pose"
 

@@ -9,9 +9,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from iauv_common.contract import Phase
-from iauv_control.grasp_targets import GraspGeometry, raised
 from iauv_mission.phases import Observation, PhaseMachine, hand_measures
 
+from iauv_control.grasp_targets import GraspGeometry, raised
 from tests.support import configuration
 
 NAVIGATION, TRACKING, POSITIONING = Phase.NAVIGATION, Phase.TRACKING, Phase.POSITIONING

@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pinocchio as pin
-import pytest
 
 from iauv_perception.navigation_filter import FilterConfig, NavigationFilter
 from iauv_sim.sensors.measurements import ImuKinematics, strapdown_means

@@ -7,14 +7,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from geometry_msgs.msg import TwistWithCovarianceStamped
+from iauv_common.ros.qos import RELIABLE
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 
-from iauv_common.ros.qos import RELIABLE
 from iauv_msgs.msg import MissionPhase
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
 from tests.support.stack_harness import start_stack
+
+pytestmark = pytest.mark.process
 
 DROPOUT = (30.0, 35.0)  # [s] of sim time without DVL
 

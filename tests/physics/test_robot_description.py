@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.contract import ACTUATED_JOINTS
+
 from iauv_sim.config import Robot
 from iauv_sim.description.urdf_builder import build_robot_description, dh_transform
 from iauv_sim.physics.model import check_hydrodynamic_coefficients

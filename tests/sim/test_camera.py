@@ -24,7 +24,9 @@ def projected_markers(obj, config, camera_pose: np.ndarray, object_pose: np.ndar
     """Pinhole projection of every marker centre facing the camera, with the CameraInfo intrinsics."""
     k = intrinsics(config)
     result = {}
-    for name, position, normal in zip(obj.markers.names, obj.markers.position_array, obj.markers.normal_array, strict=True):
+    for name, position, normal in zip(
+        obj.markers.names, obj.markers.position_array, obj.markers.normal_array, strict=True
+    ):
         world = object_pose[:3, :3] @ position + object_pose[:3, 3]
         if (object_pose[:3, :3] @ normal) @ (camera_pose[:3, 3] - world) <= 0.0:
             continue

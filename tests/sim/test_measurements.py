@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from iauv_common.geometry import quaternion_to_matrix
+
 from iauv_sim.sensors.measurements import Imu, absolute_pressure, dvl_velocity, gps_fix
 from tests.support.configuration import simulator
 
@@ -52,7 +52,9 @@ def test_imu_orientation_noise_has_the_configured_sigma_per_axis() -> None:
 
 def test_gyro_bias_random_walk_drifts_only_when_configured() -> None:
     rng = np.random.default_rng(3)
-    quiet = SENSORS.imu.model_copy(update={"orientation_sigma": 0.0, "gyro_noise_density": 0.0, "accel_noise_density": 0.0})
+    quiet = SENSORS.imu.model_copy(
+        update={"orientation_sigma": 0.0, "gyro_noise_density": 0.0, "accel_noise_density": 0.0}
+    )
     still = Imu(quiet.model_copy(update={"gyro_bias": [0.01, 0.0, 0.0]}))
     walking = Imu(quiet.model_copy(update={"gyro_bias_random_walk": 1e-3}))
     for _ in range(10000):

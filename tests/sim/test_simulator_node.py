@@ -10,19 +10,21 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
+from iauv_common.geodesy import geodetic_to_local
+from iauv_common.geometry import quaternion_to_matrix
+from iauv_common.ros.qos import LATCHED
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
 
-from iauv_common.geodesy import geodetic_to_local
-from iauv_common.geometry import quaternion_to_matrix
-from iauv_common.ros.qos import LATCHED
 from iauv_msgs.msg import ContactArray, Readiness, SimulatorInfo, ThrusterCommand
 from tests.support.configuration import robot, simulator
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
 from tests.support.stub_controller import ARM, FINGERS, StubController
+
+pytestmark = pytest.mark.process
 
 SIM = simulator()
 ROBOT = robot()
@@ -60,7 +62,9 @@ def twenty_seconds() -> dict:
     """20 s of sim time with surge thrust and a holding stub, every sensor recorded."""
     with harness() as h:
         simulator = h.simulator(**FLOATING)
-        h.add(StubController(thrust=[15.0, 15.0, 3.0, 2.0, 2.0, 2.0], hold_gain=20.0, context=h.context, namespace="iauv"))
+        h.add(
+            StubController(thrust=[15.0, 15.0, 3.0, 2.0, 2.0, 2.0], hold_gain=20.0, context=h.context, namespace="iauv")
+        )
         recorder = h.add(Recorder(h.context, SENSORS))
         assert wait_for(lambda: simulator.count_subscribers("/iauv/ground_truth/odom") > 0)
         run_simulator(simulator, 20.0)
@@ -196,7 +200,11 @@ def test_robot_description_is_latched() -> None:
 def ground_truth_run(seed: int, seconds: float = 5.0) -> list[tuple]:
     with harness() as h:
         simulator = h.simulator(seed=seed)
-        h.add(StubController(thrust=[10.0, 8.0, 1.0, 30.0, 30.0, -20.0], hold_gain=30.0, context=h.context, namespace="iauv"))
+        h.add(
+            StubController(
+                thrust=[10.0, 8.0, 1.0, 30.0, 30.0, -20.0], hold_gain=30.0, context=h.context, namespace="iauv"
+            )
+        )
         recorder = h.add(
             Recorder(
                 h.context, {"ground_truth/odom": (Odometry, RELIABLE), "ground_truth/object": (Odometry, RELIABLE)}
@@ -297,7 +305,9 @@ def test_sensor_stamps_can_be_offset_from_the_tick() -> None:
     with harness() as h:
         simulator = h.simulator(**{"sensors.stamp_offset": 0.003})
         h.add(StubController(context=h.context, namespace="iauv"))
-        recorder = h.add(Recorder(h.context, {"imu/data": SENSORS["imu/data"], "joint_states": SENSORS["joint_states"]}))
+        recorder = h.add(
+            Recorder(h.context, {"imu/data": SENSORS["imu/data"], "joint_states": SENSORS["joint_states"]})
+        )
         assert wait_for(lambda: simulator.count_publishers("/iauv/arm/command") > 0)
         run_simulator(simulator, 0.5)
         wait_for(lambda: False, timeout=0.3)

@@ -4,8 +4,8 @@ placements looking at it, and the scene the simulator's renderer draws."""
 from __future__ import annotations
 
 import numpy as np
-
 from iauv_common.object_model import ObjectModel
+
 from iauv_sim.sensors.camera import Scene
 
 

@@ -9,11 +9,13 @@ from iauv_common.object_model import ObjectModel
 from iauv_common.parameter_files import merge, package_defaults
 from iauv_common.robot_model import RobotModel
 from iauv_common.validation import validated
-from iauv_control.config import ControlParameters
 from iauv_mission.config import SequencerParameters
+
+from iauv_control.config import ControlParameters
 from iauv_perception.config import Detector, NavigationParameters, Planner
 from iauv_sim.config import Robot, Simulator
 from iauv_sim.description.urdf_builder import build_robot_description
+from iauv_tools.launch.mission_config import MissionConfig, load_mission_config
 
 
 def robot_tree(**override: Any) -> dict[str, Any]:
@@ -58,3 +60,8 @@ def detector() -> Detector:
 def robot_model(**override: Any) -> RobotModel:
     """The stack's model of the robot: Pinocchio on the URDF the simulator publishes."""
     return RobotModel(build_robot_description(robot(**override)).urdf)
+
+
+def mission_config(sensors: str = "noisy", speed: float = 0.2, seed: int = 1) -> MissionConfig:
+    """What `scripts/iauv mission --sensors SENSORS --speed SPEED --seed SEED` runs with."""
+    return load_mission_config(None, sensors, speed, seed, None)

@@ -13,13 +13,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
-
 from iauv_common.contract import ENDED_PHASES, Phase
+from iauv_mission.phases import Observation, PhaseMachine, hand_measures
+
 from iauv_control.arm_reference import ArmReference
 from iauv_control.clik import Clik
 from iauv_control.grasp_targets import grasp_geometry
 from iauv_control.trajectory import SpeedProfile
-from iauv_mission.phases import Observation, PhaseMachine, hand_measures
 from iauv_perception.grasp_planner import plan_grasp
 from iauv_perception.surfaces import cylinder
 from tests.support.configuration import control, object_model, planner, robot_model, sequencer, simulator

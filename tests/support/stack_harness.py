@@ -6,13 +6,13 @@ from __future__ import annotations
 
 from typing import Any
 
+from iauv_common import contract
+from iauv_common.ros.qos import RELIABLE, SENSOR
+from iauv_common.validation import validated
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
-from iauv_common import contract
-from iauv_common.ros.qos import RELIABLE, SENSOR
-from iauv_common.validation import validated
 from iauv_control.arm_controller_node import ArmControllerNode
 from iauv_control.gripper_controller_node import GripperControllerNode
 from iauv_control.vehicle_controller_node import VehicleControllerNode

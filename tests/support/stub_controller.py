@@ -15,14 +15,14 @@ import sys
 from collections.abc import Callable
 
 import rclpy
+from iauv_common import contract
+from iauv_common.contract import ARM_JOINTS, FINGER_JOINTS
+from iauv_common.ros.qos import RELIABLE
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from iauv_common import contract
-from iauv_common.contract import ARM_JOINTS, FINGER_JOINTS
-from iauv_common.ros.qos import RELIABLE
 from iauv_msgs.msg import ThrusterCommand
 
 ARM, FINGERS = list(ARM_JOINTS), list(FINGER_JOINTS)

@@ -18,6 +18,8 @@ import pytest
 
 from iauv_tools.environment import REPO
 
+pytestmark = pytest.mark.process
+
 IAUV = str(REPO / "scripts" / "iauv")
 ETH_P_ALL = 0x0003
 TALKER = (

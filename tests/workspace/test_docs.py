@@ -43,23 +43,25 @@ def test_the_document_states_the_contract_version_the_code_speaks() -> None:
 
 
 def python_files() -> list[Path]:
-    return [
-        p for root in SOURCES for p in root.rglob("*.py") if not {"build", "install", "log"} & set(p.parts)
-    ]
+    return [p for root in SOURCES for p in root.rglob("*.py") if not {"build", "install", "log"} & set(p.parts)]
 
 
 @pytest.mark.parametrize("path", python_files(), ids=lambda p: str(p.relative_to(REPO)))
 def test_nodes_name_their_topics_through_the_contract_module(path: Path) -> None:
     for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
-            if node.func.attr in ("create_publisher", "create_subscription") and len(node.args) >= 2:
-                topic = node.args[1]
-                literal = isinstance(topic, ast.Constant) or (
-                    isinstance(topic, ast.JoinedStr) and "contract." not in ast.unparse(topic)
-                )
-                assert not literal, (
-                    f"{path.relative_to(REPO)}:{node.lineno} names a topic as a literal; use iauv_common.contract"
-                )
+        if (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Attribute)
+            and node.func.attr in ("create_publisher", "create_subscription")
+            and len(node.args) >= 2
+        ):
+            topic = node.args[1]
+            literal = isinstance(topic, ast.Constant) or (
+                isinstance(topic, ast.JoinedStr) and "contract." not in ast.unparse(topic)
+            )
+            assert not literal, (
+                f"{path.relative_to(REPO)}:{node.lineno} names a topic as a literal; use iauv_common.contract"
+            )
 
 
 def test_the_parameter_reference_is_generated_from_the_schemas() -> None:

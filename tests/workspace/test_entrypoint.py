@@ -12,6 +12,8 @@ import pytest
 from iauv_tools import cli
 from iauv_tools.environment import REPO
 
+pytestmark = pytest.mark.process
+
 IAUV = str(REPO / "scripts" / "iauv")
 
 

@@ -6,7 +6,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from iauv_tools.environment import REPO
+
+pytestmark = pytest.mark.process
 
 RUFF = Path(sys.executable).parent / "ruff"
 

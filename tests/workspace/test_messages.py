@@ -11,13 +11,15 @@ from pathlib import Path
 import pytest
 import rclpy
 from ament_index_python.packages import get_package_share_directory
+from iauv_common.message_definitions import stack_typestore
 from rclpy.context import Context
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message, serialize_message
 
-from iauv_common.message_definitions import stack_typestore
 from iauv_tools.environment import REPO
 from tests.support.populated import message_class, populated
+
+pytestmark = pytest.mark.process
 
 NAMES = sorted(p.stem for p in (Path(get_package_share_directory("iauv_msgs")) / "msg").glob("*.msg"))
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -9,11 +9,11 @@ the summary a killed writer could not write).
 
 from __future__ import annotations
 
-import os
 from io import StringIO
 from pathlib import Path
 from typing import Any, BinaryIO
 
+from iauv_common.atomic_files import write_text_atomically
 from iauv_common.message_definitions import ros2msg_definition, stack_typestore
 from mcap.writer import CompressionType, Writer
 from ruamel.yaml import YAML
@@ -122,6 +122,4 @@ class BagWriter:
             "ros_distro": "jazzy",
         }
         path = self.folder / "metadata.yaml"
-        partial = path.with_name("metadata.yaml.partial")
-        partial.write_text(yaml_text({"rosbag2_bagfile_information": info}))
-        os.replace(partial, path)
+        write_text_atomically(path, yaml_text({"rosbag2_bagfile_information": info}))

@@ -12,7 +12,6 @@ directory.
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 import shutil
 import signal
@@ -27,6 +26,7 @@ from typing import Any
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from iauv_common import contract
+from iauv_common.atomic_files import write_json_atomically
 from iauv_common.contract import ENDED_PHASES, NAMESPACE, Phase
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.qos import LATCHED, RELIABLE
@@ -90,12 +90,6 @@ def check_free_space(out: Path, config: MissionConfig) -> None:
             f"--out {out}: {free / 1e6:.0f} MB free, a mission needs about {needed / 1e6:.0f} MB (mission.bag_rate "
             f"{config.mission.bag_rate} MB/s x expected_duration {config.mission.expected_duration} s)"
         )
-
-
-def write_json_atomically(path: Path, data: dict[str, Any]) -> None:
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(json.dumps(data, indent=2))
-    os.replace(partial, path)
 
 
 class MissionMonitor(Node):
@@ -252,6 +246,8 @@ def run(arguments: Any, console: Console) -> int:
     config.parameters["sequencer"]["participants"] = [*config.parameters["sequencer"]["participants"], RECORDER]
     files = {}
     for name, tree in config.parameters.items():
+        if arguments.external_sim and name not in STACK_FILES:
+            continue  # the external simulator has its own configuration
         files[name] = out / "params" / f"{name}.yaml"
         files[name].parent.mkdir(parents=True, exist_ok=True)
         files[name].write_text(parameter_file(tree))

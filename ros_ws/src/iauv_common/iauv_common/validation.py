@@ -10,7 +10,7 @@ key at any level is an error that names the nearest known key.
 from __future__ import annotations
 
 import difflib
-from typing import Annotated, Any, TypeVar
+from typing import Annotated, Any, TypeVar, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -45,18 +45,26 @@ class ConfigurationError(ValueError):
         self.problems = problems
 
 
+def schema_in(annotation: Any) -> type[BaseModel] | None:
+    """The schema a field's annotation holds, directly or as `Schema | None`."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for argument in get_args(annotation):
+        if isinstance(argument, type) and issubclass(argument, BaseModel):
+            return argument
+    return None
+
+
 def _known_keys(model: type[BaseModel], path: tuple[Any, ...]) -> list[str]:
     """The keys a schema accepts at `path` (the parent of an unknown key)."""
-    current: Any = model
+    current: type[BaseModel] | None = model
     for part in path:
         if isinstance(part, int):
             continue
-        fields = getattr(current, "model_fields", None)
-        if fields is None or part not in fields:
+        if current is None or part not in current.model_fields:
             return []
-        current = fields[part].annotation
-    fields = getattr(current, "model_fields", None)
-    return sorted(fields) if fields else []
+        current = schema_in(current.model_fields[part].annotation)
+    return sorted(current.model_fields) if current is not None else []
 
 
 def _describe(value: Any) -> str:

@@ -4,8 +4,9 @@ to, and what happens when that simulator restarts (docs/interfaces.md, "Start-up
 Each node publishes its iauv_msgs/Readiness on stack/node_ready (latched): not ready, with what it
 waits for, and ready once it has everything it needs to answer (the robot's description, the grasp
 plan, and the simulator's info when a simulator publishes one). A simulator that publishes no
-simulator/info speaks contract version 1: the node works with it as such, and says so once. A simulator's time that goes back (a new simulator, a reset), or a new
-session on simulator/info, is a restart: the node forgets every stamped input and its own state
+simulator/info speaks contract version 1: the node works with it as such, and says so once. A
+simulator's time that goes back (a new simulator, a reset), or a new session on simulator/info, is a
+restart: the node forgets every stamped input and its own state
 (`on_restart`), logs it, and follows the new time.
 """
 

@@ -231,7 +231,7 @@ class TickedNode(StackNode):
         stamp = stamp_of(message)
         if self.sync.tick is None and self.simulator is None and self.restarts == 0:
             self.get_logger().warning(
-                f"a tick without {contract.SIMULATOR_INFO}: a contract v1 simulator (docs/interfaces.md, \"Versions\")"
+                f'a tick without {contract.SIMULATOR_INFO}: a contract v1 simulator (docs/interfaces.md, "Versions")'
             )
         if self.sync.tick is not None and stamp < self.sync.tick:
             self.restart(f"sim time went back from {self.sync.tick * 1e-9:.3f} s to {stamp * 1e-9:.3f} s")

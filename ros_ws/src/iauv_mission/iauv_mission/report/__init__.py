@@ -8,10 +8,10 @@ figures go into DIR/figures. The run's own parameters are read first, the packag
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
+from iauv_common.atomic_files import write_json_atomically
 from iauv_common.parameter_files import load_parameter_file, package_defaults
 
 from iauv_mission.report.figures import draw_all
@@ -43,13 +43,6 @@ def bag_of(directory: Path) -> Path:
         if (candidate / "metadata.yaml").is_file():
             return candidate
     raise FileNotFoundError(f"{directory}: no bag (neither {directory / 'bag'} nor {directory} holds metadata.yaml)")
-
-
-def write_json_atomically(path: Path, data: dict[str, Any]) -> None:
-    """Write `data` to `path` so that a reader (or a full disk) never sees half a file."""
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(json.dumps(data, indent=2))
-    os.replace(partial, path)
 
 
 def write_report(directory: Path) -> dict[str, Any]:

@@ -1,0 +1,88 @@
+"""Which tick a node answers and when (iauv_common.tick_sync): same-tick and previous-tick inputs,
+announced camera frames, newer ticks making older ones moot, restarts."""
+
+from __future__ import annotations
+
+from iauv_common.tick_sync import StampedBuffer, TickSynchronizer
+
+MS = 1_000_000
+T0, T1, T2 = 0, 10 * MS, 20 * MS
+
+
+def test_a_tick_waits_for_its_own_navigation_estimate_and_the_previous_ticks_phase() -> None:
+    sync = TickSynchronizer(same_tick=["navigation"], previous_tick=["phase"])
+    assert sync.ready() is None and sync.missing() == ["joint_states"]
+    assert sync.start_tick(T0)
+    assert sync.missing() == ["navigation"]  # tick 0 has no previous tick: no phase to wait for
+    sync.note("navigation", T0)
+    assert sync.ready() == T0
+    sync.answer(T0)
+    assert sync.ready() is None  # answered once
+    sync.start_tick(T1)
+    sync.note("navigation", T1)
+    assert sync.missing() == ["phase"]  # the phase of tick 0
+    sync.note("phase", T0)
+    assert sync.ready() == T1
+
+
+def test_an_estimate_of_an_older_tick_does_not_answer_the_newer_one() -> None:
+    sync = TickSynchronizer(same_tick=["navigation"])
+    sync.start_tick(T1)
+    sync.note("navigation", T0)
+    assert sync.ready() is None
+    sync.note("navigation", T2)  # newer than the tick: the tick's estimate was skipped, the tick can go
+    assert sync.ready() == T1
+
+
+def test_an_announced_frame_holds_the_ticks_after_it_until_its_perception_is_in() -> None:
+    sync = TickSynchronizer(frames=True)
+    sync.start_tick(T0)
+    sync.announce(T0)
+    assert sync.ready() == T0  # the frame of tick 0 is used from the tick after it
+    sync.answer(T0)
+    sync.start_tick(T1)
+    assert sync.ready() is None and sync.missing() == ["perception of the frame at 0.000 s"]
+    sync.frame_done(T0)
+    assert sync.ready() == T1
+
+
+def test_a_frame_done_before_its_announcement_is_not_waited_for() -> None:
+    sync = TickSynchronizer(frames=True)
+    sync.frame_done(T0)
+    sync.announce(T0)
+    sync.start_tick(T1)
+    assert sync.ready() == T1
+
+
+def test_a_newer_tick_makes_an_unanswered_one_moot_and_an_older_one_is_ignored() -> None:
+    sync = TickSynchronizer(same_tick=["navigation"])
+    sync.start_tick(T0)
+    assert sync.pending() == T0
+    assert sync.start_tick(T1)
+    assert sync.pending() == T1
+    assert not sync.start_tick(T0) and not sync.start_tick(T1)
+    sync.note("navigation", T1)
+    assert sync.ready() == T1
+
+
+def test_reset_forgets_every_tick_and_input() -> None:
+    sync = TickSynchronizer(same_tick=["navigation"], frames=True)
+    sync.start_tick(T2)
+    sync.note("navigation", T2)
+    sync.announce(T1)
+    sync.reset()
+    assert sync.start_tick(T0)  # time went back: accepted after the reset
+    assert sync.missing() == ["navigation"]
+
+
+def test_a_stamped_buffer_gives_the_newest_value_at_or_before_a_stamp_and_prunes_behind_a_horizon() -> None:
+    buffer: StampedBuffer[str] = StampedBuffer()
+    for stamp, value in ((T2, "c"), (T0, "a"), (T1, "b")):
+        buffer.add(stamp, value)
+    assert buffer.at(T1) == "b" and buffer.at(T1 + 1) is None
+    assert buffer.latest_at_or_before(T1 + 5 * MS) == (T1, "b")
+    assert buffer.latest_at_or_before(T0 - 1) is None
+    buffer.prune(T1)
+    assert len(buffer) == 2 and buffer.at(T0) is None
+    buffer.clear()
+    assert len(buffer) == 0
