@@ -83,6 +83,14 @@ def test_a_stamped_buffer_gives_the_newest_value_at_or_before_a_stamp_and_prunes
     assert buffer.latest_at_or_before(T1 + 5 * MS) == (T1, "b")
     assert buffer.latest_at_or_before(T0 - 1) is None
     buffer.prune(T1)
-    assert len(buffer) == 2 and buffer.at(T0) is None
-    buffer.clear()
+    assert len(buffer) == 2 and buffer.at(T0) is None and buffer.stamps() == [T1, T2]
+
+
+def test_after_a_restart_a_buffer_keeps_only_what_the_new_session_can_have_sent() -> None:
+    buffer: StampedBuffer[str] = StampedBuffer()
+    for stamp in (T0, T1, T2):
+        buffer.add(stamp, "x")
+    buffer.keep_through(T1)  # time went back to T1: later stamps are the old session's
+    assert buffer.stamps() == [T0, T1]
+    buffer.keep_through(None)  # a new session announced itself: nothing is kept
     assert len(buffer) == 0

@@ -51,11 +51,13 @@ class Harness:
         return self.add(Simulator(context=self.context, parameter_overrides=overrides, namespace="iauv"))
 
     def close(self) -> None:
-        for node in list(self.nodes):
-            self.remove(node)
+        """Stop the executor thread first: a node destroyed under a running callback raises there."""
         self.executor.shutdown()
-        rclpy.try_shutdown(context=self.context)
         self.thread.join(timeout=5.0)
+        for node in list(self.nodes):
+            self.nodes.remove(node)
+            node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
 
 
 @contextmanager

@@ -7,6 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from iauv_common import contract
+from iauv_common.parameter_files import flatten
 from iauv_common.ros.qos import RELIABLE, SENSOR
 from iauv_common.validation import validated
 from rclpy.node import Node
@@ -28,14 +29,7 @@ def ideal_sensors(section: str) -> dict[str, Any]:
     """The --sensors ideal overrides of config/mission.yaml for the simulator or the navigation, as the
     dotted parameter names of a node."""
     mission = validated(MissionFile, read_yaml(DEFAULT_CONFIG, "config"))
-
-    def flat(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for key, value in tree.items():
-            out |= flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
-        return out
-
-    return flat(getattr(mission.ideal_sensors, section) or {})
+    return flatten(getattr(mission.ideal_sensors, section) or {})
 
 
 class PhasePublisher(Node):

@@ -99,3 +99,30 @@ def test_run_starts_the_simulator_node_and_ctrl_c_stops_it_cleanly() -> None:
 def test_options_after_test_go_to_pytest() -> None:
     result = iauv("test", "--collect-only", "-q", "tests/workspace/test_setup_state.py")
     assert result.returncode == 0 and "test_an_interrupted_build_is_redone_from_clean" in result.stdout
+
+
+def test_run_starts_the_sequencer_alone_and_it_says_what_the_stack_waits_for() -> None:
+    process = subprocess.Popen(
+        [IAUV, "run", "iauv_mission", "sequencer", "--ros-args", "-r", "__ns:=/iauv"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    probe = (
+        "import rclpy, time\n"
+        "from iauv_common.ros.qos import LATCHED\n"
+        "from iauv_msgs.msg import Readiness\n"
+        "rclpy.init(); n = rclpy.create_node('probe'); got = []\n"
+        "n.create_subscription(Readiness, '/iauv/stack/ready', got.append, LATCHED)\n"
+        "end = time.monotonic() + 60\n"
+        "while not got and time.monotonic() < end: rclpy.spin_once(n, timeout_sec=0.1)\n"
+        "print(got[-1].ready, got[-1].detail) if got else print('silent')\n"
+    )
+    try:
+        result = iauv("exec", "python", "-c", probe, timeout=120)
+    finally:
+        process.send_signal(signal.SIGINT)
+        output, _ = process.communicate(timeout=30)
+    assert result.stdout.startswith("False "), result.stdout + result.stderr
+    assert "/iauv/navigation (not started)" in result.stdout and "robot_description" in result.stdout
+    assert process.returncode == 0 and "Traceback" not in output, output[-2000:]

@@ -45,8 +45,12 @@ class StampedBuffer(Generic[Value]):
         if any(key < before for key in self._items):
             self._items = {key: value for key, value in self._items.items() if key >= before}
 
-    def clear(self) -> None:
-        self._items.clear()
+    def keep_through(self, stamp: int | None) -> None:
+        """Forget every value stamped after `stamp` (every value when it is None)."""
+        self._items = {} if stamp is None else {key: value for key, value in self._items.items() if key <= stamp}
+
+    def stamps(self) -> list[int]:
+        return sorted(self._items)
 
     def __len__(self) -> int:
         return len(self._items)

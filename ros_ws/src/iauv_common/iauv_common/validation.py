@@ -86,7 +86,10 @@ def problems_of(error: ValidationError, model: type[BaseModel], prefix: str = ""
         elif item["type"] == "missing":
             lines.append(f"{path}: missing")
         else:
-            lines.append(f"{path}: {item['msg'].lower()}, got {_describe(item.get('input'))}")
+            message = item["msg"][:1].lower() + item["msg"][1:]
+            given = item.get("input")
+            # a check across several keys names them itself: the whole mapping would say nothing more
+            lines.append(f"{path}: {message}" + ("" if isinstance(given, dict) else f", got {_describe(given)}"))
     return lines
 
 

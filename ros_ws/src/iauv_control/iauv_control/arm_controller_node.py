@@ -56,8 +56,8 @@ class ArmControllerNode(TickedNode):
     def on_plan(self, contacts: tuple[np.ndarray, np.ndarray]) -> None:
         self.grasp = None
 
-    def on_restart(self) -> None:
-        super().on_restart()
+    def on_restart(self, keep_through: int | None) -> None:
+        super().on_restart(keep_through)
         self.track = self.new_track()
         self.last_qdot_ref = None
         if self.robot is not None:

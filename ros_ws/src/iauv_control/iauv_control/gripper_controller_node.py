@@ -47,8 +47,8 @@ class GripperControllerNode(TickedNode):
     def on_plan(self, contacts: tuple[np.ndarray, np.ndarray]) -> None:
         self.reference = None
 
-    def on_restart(self) -> None:
-        super().on_restart()
+    def on_restart(self, keep_through: int | None) -> None:
+        super().on_restart(keep_through)
         self.reference = None
         for controller in self.controllers:
             controller.reset()

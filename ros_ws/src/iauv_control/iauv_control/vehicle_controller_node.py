@@ -56,8 +56,8 @@ class VehicleControllerNode(TickedNode):
         r = self.config.reference
         return SpeedProfile(r.cruise_speed, r.acceleration_time, r.jerk_fraction)
 
-    def on_restart(self) -> None:
-        super().on_restart()
+    def on_restart(self, keep_through: int | None) -> None:
+        super().on_restart(keep_through)
         self.profile = self.new_profile()
         self.start = None
         self.controller.pid.reset()

@@ -92,8 +92,8 @@ class Sequencer(TickedNode):
         self.get_logger().error(f"{self.sim_time:7.2f} s  mission aborted: {message.data}")
         self.publish_phase(round(self.sim_time * 1e9))
 
-    def on_restart(self) -> None:
-        super().on_restart()
+    def on_restart(self, keep_through: int | None) -> None:
+        super().on_restart(keep_through)
         self.machine = PhaseMachine(self.config.phases)
         self.machine.reason = "the simulator restarted: the mission starts over"
         self.track = self.new_track()

@@ -93,10 +93,10 @@ class Navigation(TickedNode):
         config = self.filter_config(robot)
         self.filter, self.local = NavigationFilter(config), NavigationFilter(config)
 
-    def on_restart(self) -> None:
-        super().on_restart()
-        self.samples.clear()
-        self.measurements.clear()
+    def on_restart(self, keep_through: int | None) -> None:
+        super().on_restart(keep_through)
+        self.samples = [s for s in self.samples if keep_through is not None and s[0] <= keep_through]
+        self.measurements = [m for m in self.measurements if keep_through is not None and m[0] <= keep_through]
         if self.robot is not None:
             self.reset_filters(self.robot)
 

@@ -91,11 +91,14 @@ class StackNode(Node):
             self.restart(f"the simulator started a new session ({info.session})")
         self.update_readiness()
 
-    def restart(self, reason: str) -> None:
-        """Forget the old simulator's time and everything stamped with it."""
+    def restart(self, reason: str, keep_through: int | None = None) -> None:
+        """Forget the old simulator's time and everything stamped with it: every input when the new
+        session announced itself (simulator/info), else (time went back to `keep_through` [ns]) the inputs
+        stamped after it, which only the old session can have sent."""
         self.restarts += 1
-        self.get_logger().warning(f"{reason}: restart {self.restarts}, every stamped input and the state reset")
-        self.on_restart()
+        self.get_logger().warning(f"{reason}: restart {self.restarts}, the old session's inputs and the state reset")
+        self.on_restart(keep_through)
 
-    def on_restart(self) -> None:
-        """The node's own reset on a restart (subclasses)."""
+    def on_restart(self, keep_through: int | None) -> None:
+        """The node's own reset on a restart (subclasses): forget inputs stamped after `keep_through`
+        [ns], or every input when it is None."""

@@ -234,7 +234,9 @@ class TickedNode(StackNode):
                 f'a tick without {contract.SIMULATOR_INFO}: a contract v1 simulator (docs/interfaces.md, "Versions")'
             )
         if self.sync.tick is not None and stamp < self.sync.tick:
-            self.restart(f"sim time went back from {self.sync.tick * 1e-9:.3f} s to {stamp * 1e-9:.3f} s")
+            self.restart(
+                f"sim time went back from {self.sync.tick * 1e-9:.3f} s to {stamp * 1e-9:.3f} s", keep_through=stamp
+            )
         if self.sync.pending() is not None and stamp > self.sync.tick:
             self.skipped_ticks += 1
         if not self.sync.start_tick(stamp):
@@ -299,13 +301,16 @@ class TickedNode(StackNode):
             for stamp in [s for s in frames if s < before]:
                 del frames[stamp]
 
-    def on_restart(self) -> None:
+    def on_restart(self, keep_through: int | None) -> None:
         self.sync.reset()
         for buffer in (self.joints, self.odometry, self.phases, *self.forces.values()):
-            buffer.clear()
-        self._statuses.clear()
-        self._poses.clear()
-        self._perceived.clear()
+            buffer.keep_through(keep_through)
+        for frames in (self._statuses, self._poses, self._perceived):
+            for stamp in [s for s in frames if keep_through is None or s > keep_through]:
+                del frames[stamp]
+        for stream, buffer in (("navigation", self.odometry), ("phase", self.phases)):
+            for stamp in buffer.stamps():
+                self.sync.note(stream, stamp)
         self._deadline.cancel()
 
 

@@ -1,0 +1,67 @@
+"""The recorder's bag writer (iauv_tools.bags.writer): rosbag2 v9 MCAP bags that rosbags and our reader
+read, readable up to the last flush when the writer never closes (a killed recorder)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+from iauv_common.message_definitions import stack_typestore
+from rosbags.highlevel import AnyReader
+
+from iauv_tools.bags.read import iter_messages, summarise
+from iauv_tools.bags.writer import BagWriter
+
+ZERO = {"sec": 0, "nsec": 0}
+QOS = [
+    {
+        "history": "keep_last",
+        "depth": 10,
+        "reliability": "reliable",
+        "durability": "volatile",
+        "deadline": ZERO,
+        "lifespan": ZERO,
+        "liveliness": "automatic",
+        "liveliness_lease_duration": ZERO,
+        "avoid_ros_namespace_conventions": False,
+    }
+]
+
+
+def strings(count: int) -> list[bytes]:
+    store = stack_typestore()
+    String = store.types["std_msgs/msg/String"]
+    return [store.serialize_cdr(String(data=f"m{k}"), String.__msgtype__) for k in range(count)]
+
+
+def test_a_closed_bag_reads_back_with_rosbags_and_our_reader(tmp_path: Path) -> None:
+    writer = BagWriter(tmp_path / "bag")
+    channel = writer.add_topic("/text", "std_msgs/msg/String", QOS)
+    for k, data in enumerate(strings(20)):
+        writer.write(channel, 10**9 + k * 10**7, data)
+    writer.close()
+    metadata = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert metadata["version"] == 9 and metadata["message_count"] == 20
+    assert metadata["topics_with_message_count"][0]["topic_metadata"]["offered_qos_profiles"] == QOS
+    with AnyReader([tmp_path / "bag"], default_typestore=stack_typestore()) as reader:
+        texts = [reader.deserialize(raw, c.msgtype).data for c, _, raw in reader.messages()]
+    assert texts == [f"m{k}" for k in range(20)]
+    summary = summarise(tmp_path / "bag")
+    assert summary.from_footer and summary.topics["/text"].count == 20
+    assert summary.duration_s == pytest.approx(0.19)
+
+
+def test_a_bag_never_closed_keeps_every_flushed_message(tmp_path: Path) -> None:
+    writer = BagWriter(tmp_path / "bag", chunk_size=1 << 30)
+    channel = writer.add_topic("/text", "std_msgs/msg/String", QOS)
+    data = strings(30)
+    for k in range(20):
+        writer.write(channel, 10**9 + k * 10**7, data[k])
+    writer.flush()
+    for k in range(20, 30):
+        writer.write(channel, 10**9 + k * 10**7, data[k])  # lost with the process
+    writer.stream.flush()
+    summary = summarise(tmp_path / "bag")
+    assert not summary.from_footer and summary.topics["/text"].count == 20
+    assert len(list(iter_messages(tmp_path / "bag", {"/text"}))) == 20

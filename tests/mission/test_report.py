@@ -1,0 +1,40 @@
+"""The report's context (iauv_mission.report): a run's own parameters first (issue 12: the report read
+the package default acceleration time, not the run's), then the packages' defaults; where the bag is."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from iauv_common.parameter_files import merge
+from iauv_mission.report import bag_of, mission_context
+
+from iauv_tools.launch.mission_config import parameter_file
+from tests.support import configuration
+
+
+def test_a_runs_own_acceleration_time_and_speed_are_used(tmp_path: Path) -> None:
+    control = merge(configuration.mission_config().parameters["control"], {"reference": {"acceleration_time": 7.5}})
+    (tmp_path / "params").mkdir()
+    (tmp_path / "params" / "control.yaml").write_text(parameter_file(control))
+    (tmp_path / "mission.json").write_text(json.dumps({"speed": 0.1, "phase": "COMPLETED"}))
+    context = mission_context(tmp_path, 0.3)
+    assert context.acceleration_time == 7.5
+    assert context.cruise_speed == 0.1 and context.outcome["phase"] == "COMPLETED"
+
+
+def test_a_bag_folder_alone_is_reported_with_the_packages_defaults(tmp_path: Path) -> None:
+    context = mission_context(tmp_path, 0.37)
+    assert context.acceleration_time == configuration.control().reference.acceleration_time
+    assert context.cruise_speed == configuration.control().reference.cruise_speed
+    assert context.outcome == {}
+
+
+def test_the_bag_is_found_in_a_mission_directory_or_is_the_directory(tmp_path: Path) -> None:
+    (tmp_path / "bag").mkdir()
+    (tmp_path / "bag" / "metadata.yaml").write_text("")
+    assert bag_of(tmp_path) == tmp_path / "bag"
+    assert bag_of(tmp_path / "bag") == tmp_path / "bag"
+    with pytest.raises(FileNotFoundError, match="no bag"):
+        bag_of(tmp_path / "bag" / "nothing")
