@@ -45,8 +45,11 @@ def test_replayed_camera_images_give_the_recorded_pose_estimates(missions: Missi
             "__ns:=/iauv",
             "-p",
             "use_sim_time:=true",
-            "--params-file",
-            str(run["out"] / "params" / "pose_estimation.yaml"),
+            *(
+                a
+                for name in ("perception", "object", "stack_node")
+                for a in ("--params-file", str(run["out"] / "params" / f"{name}.yaml"))
+            ),
         ],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
