@@ -94,3 +94,13 @@ def test_after_a_restart_a_buffer_keeps_only_what_the_new_session_can_have_sent(
     assert buffer.stamps() == [T0, T1]
     buffer.keep_through(None)  # a new session announced itself: nothing is kept
     assert len(buffer) == 0
+
+
+def test_a_stamped_buffer_stays_in_stamp_order_whatever_the_arrival_order() -> None:
+    buffer: StampedBuffer[int] = StampedBuffer()
+    for stamp in (5, 1, 9, 3, 3, 7):
+        buffer.add(stamp, stamp * 10)
+    assert buffer.stamps() == [1, 3, 5, 7, 9] and buffer.at(3) == 30
+    assert buffer.latest_at_or_before(6) == (5, 50) and buffer.latest_at_or_before(100) == (9, 90)
+    buffer.prune(4)
+    assert buffer.stamps() == [5, 7, 9] and buffer.at(3) is None

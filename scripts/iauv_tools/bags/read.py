@@ -14,11 +14,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
-from ruamel.yaml import YAML
 
 MAGIC = b"\x89MCAP0\r\n"
 # A record whose length exceeds this is corrupt (the recorder's chunks are far smaller).
@@ -93,7 +93,7 @@ def bag_metadata(path: Path) -> dict:
     """rosbag2_bagfile_information of metadata.yaml; {} when it is missing or unreadable (a killed
     recording may have none: the .mcap files then speak for themselves)."""
     try:
-        info = YAML(typ="safe").load(path.read_text())["rosbag2_bagfile_information"]
+        info = yaml.load(path.read_text(), Loader=yaml.CSafeLoader)["rosbag2_bagfile_information"]
     except Exception:
         return {}
     return info if isinstance(info, dict) else {}
@@ -238,7 +238,7 @@ def parse_offered_qos(text: str) -> list[dict]:
     if not text:
         return []
     try:
-        profiles = YAML(typ="safe").load(text)
-    except Exception:
+        profiles = yaml.load(text, Loader=yaml.CSafeLoader)
+    except yaml.YAMLError:
         return []
     return profiles if isinstance(profiles, list) else []

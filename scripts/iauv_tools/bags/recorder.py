@@ -28,10 +28,10 @@ import rclpy
 from iauv_common import contract
 from iauv_common.message_definitions import known
 from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from iauv_msgs.msg import Readiness, SimulatorInfo
@@ -42,7 +42,7 @@ SKIP = {"/rosout", "/parameter_events"}  # ROS housekeeping, as ros2 bag record 
 DISK_FULL = 3  # exit status
 
 
-def offered_qos(node: Node, topic: str) -> tuple[QoSProfile, list[QosDict]]:
+def offered_qos(node: LeanNode, topic: str) -> tuple[QoSProfile, list[QosDict]]:
     """A subscription QoS compatible with every publisher of `topic`, and the offered profiles (v9 form)."""
     publishers = node.get_publishers_info_by_topic(topic)
     reliable = bool(publishers) and all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
@@ -76,7 +76,7 @@ def message_class(msgtype: str) -> type:
     return getattr(importlib.import_module(f"{package}.{kind}"), name)
 
 
-class Recorder(Node):
+class Recorder(LeanNode):
     def __init__(
         self,
         output: Path,

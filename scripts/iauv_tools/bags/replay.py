@@ -23,7 +23,7 @@ import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from iauv_common import contract
-from rclpy.node import Node
+from iauv_common.ros.lean_node import LeanNode
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -72,7 +72,7 @@ def message_class(msgtype: str) -> type | None:
         return None
 
 
-class Replayer(Node):
+class Replayer(LeanNode):
     """Owns one publisher per replayed topic; publishing is driven by `replay` below."""
 
     def __init__(self, topics: dict[str, tuple[str, str]], remaps: dict[str, str], clock: bool) -> None:

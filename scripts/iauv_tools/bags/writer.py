@@ -9,24 +9,20 @@ the summary a killed writer could not write).
 
 from __future__ import annotations
 
-from io import StringIO
 from pathlib import Path
 from typing import Any, BinaryIO
 
+import yaml
 from iauv_common.atomic_files import write_text_atomically
 from iauv_common.message_definitions import ros2msg_definition, stack_typestore
 from mcap.writer import CompressionType, Writer
-from ruamel.yaml import YAML
 
 QosDict = dict[str, Any]
 
 
 def yaml_text(data: object) -> str:
-    stream = StringIO()
-    yaml = YAML(typ="safe")
-    yaml.default_flow_style = False
-    yaml.dump(data, stream)
-    return stream.getvalue()
+    """Block-style YAML, by libyaml (PyYAML's C emitter: the metadata is rewritten at every flush)."""
+    return yaml.dump(data, Dumper=yaml.CSafeDumper, default_flow_style=False, sort_keys=False)
 
 
 class BagWriter:

@@ -29,10 +29,10 @@ from iauv_common import contract
 from iauv_common.atomic_files import write_json_atomically
 from iauv_common.contract import ENDED_PHASES, NAMESPACE, Phase
 from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, RELIABLE
 from iauv_common.validation import ConfigurationError
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
@@ -92,12 +92,12 @@ def check_free_space(out: Path, config: MissionConfig) -> None:
         )
 
 
-class MissionMonitor(Node):
+class MissionMonitor(LeanNode):
     """The orchestrator's eye on the graph: the phases, the simulator's diagnostics, the stack's
     readiness; and its voice: the safe abort."""
 
     def __init__(self) -> None:
-        super().__init__("mission_monitor", namespace=NAMESPACE, start_parameter_services=False)
+        super().__init__("mission_monitor", namespace=NAMESPACE)
         self.lock = threading.Lock()
         self.phase: MissionPhase | None = None
         self.history: list[dict[str, Any]] = []

@@ -14,6 +14,7 @@ builds up. What to do when inputs stay missing (realtime) is the node's decision
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Iterable
 from typing import Generic, TypeVar
 
@@ -21,12 +22,19 @@ Value = TypeVar("Value")
 
 
 class StampedBuffer(Generic[Value]):
-    """Values keyed by their stamp [ns], kept in stamp order and pruned behind a horizon."""
+    """Values keyed by their stamp [ns], kept in stamp order and pruned behind a horizon. Inputs come
+    in stamp order almost always, so adding, finding and pruning are O(1) or O(log n)."""
 
     def __init__(self) -> None:
         self._items: dict[int, Value] = {}
+        self._stamps: list[int] = []  # sorted
 
     def add(self, stamp: int, value: Value) -> None:
+        if stamp not in self._items:
+            if not self._stamps or stamp > self._stamps[-1]:
+                self._stamps.append(stamp)
+            else:
+                bisect.insort(self._stamps, stamp)
         self._items[stamp] = value
 
     def at(self, stamp: int) -> Value | None:
@@ -34,23 +42,29 @@ class StampedBuffer(Generic[Value]):
 
     def latest_at_or_before(self, stamp: int) -> tuple[int, Value] | None:
         """The value with the newest stamp <= `stamp`, with its stamp."""
-        best = None
-        for key in self._items:
-            if key <= stamp and (best is None or key > best):
-                best = key
-        return None if best is None else (best, self._items[best])
+        index = bisect.bisect_right(self._stamps, stamp)
+        if index == 0:
+            return None
+        key = self._stamps[index - 1]
+        return key, self._items[key]
 
     def prune(self, before: int) -> None:
         """Forget every value stamped before `before`."""
-        if any(key < before for key in self._items):
-            self._items = {key: value for key, value in self._items.items() if key >= before}
+        index = bisect.bisect_left(self._stamps, before)
+        if index:
+            for key in self._stamps[:index]:
+                del self._items[key]
+            del self._stamps[:index]
 
     def keep_through(self, stamp: int | None) -> None:
         """Forget every value stamped after `stamp` (every value when it is None)."""
-        self._items = {} if stamp is None else {key: value for key, value in self._items.items() if key <= stamp}
+        index = 0 if stamp is None else bisect.bisect_right(self._stamps, stamp)
+        for key in self._stamps[index:]:
+            del self._items[key]
+        del self._stamps[index:]
 
     def stamps(self) -> list[int]:
-        return sorted(self._items)
+        return list(self._stamps)
 
     def __len__(self) -> int:
         return len(self._items)

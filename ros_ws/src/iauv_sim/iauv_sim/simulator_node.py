@@ -24,13 +24,13 @@ from iauv_common import contract
 from iauv_common.contract import ARM_JOINTS, CONTRACT_VERSION, FINGER_JOINTS, FINGERS
 from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.conversions import odometry, stamp_of, to_stamp
+from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED, RELIABLE, SENSOR
 from iauv_common.ros.spinning import report_configuration_error, spin_in_background
 from iauv_common.validation import ConfigurationError
 from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
@@ -62,7 +62,7 @@ def defaults() -> dict:
     )
 
 
-class Simulator(Node):
+class Simulator(LeanNode):
     """The I-AUV, the object and the sea floor, with the paper's sensors, stepped in lockstep or real time."""
 
     def __init__(self, **node_options: object) -> None:

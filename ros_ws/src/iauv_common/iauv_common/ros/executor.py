@@ -3,10 +3,16 @@
 rclpy's SingleThreadedExecutor rebuilds its wait set through Python generators, wraps each callback in
 a Task and wakes itself twice after each one; on these machines that costs about 0.7 ms of CPU per
 message (`scripts/iauv bench executor`), which alone would use several cores at the stack's 100 Hz.
-This executor waits once on the rcl wait set of every subscription, timer, service, guard condition
+This executor waits on one rcl wait set holding every subscription, timer, service, guard condition
 and waitable of its nodes, and then handles everything that is ready in that wait, in creation order
 (so that, within a node, the messages of one tick are handled in the order their subscriptions were
 made). Callbacks run in the spinning thread; coroutine callbacks are not supported (the stack has none).
+
+The wait set, the entity lists and the in-use marks on the entities' handles are kept from one wait
+to the next and rebuilt only when the entities change (a node or an entity added or destroyed: rclpy
+wakes the executor then). A handle whose destruction is requested meanwhile is destroyed when the
+executor lets it go, at the next rebuild or at shutdown. The QoS event handlers rclpy gives every
+publisher and subscription are asked whether they are ready only when some event is.
 
 It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait_for_message does.
 """
@@ -14,7 +20,9 @@ It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait
 from __future__ import annotations
 
 from contextlib import ExitStack
+from dataclasses import dataclass, field
 
+from rclpy.event_handler import EventHandler
 from rclpy.exceptions import InvalidHandle
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -32,59 +40,111 @@ def _run(result: object) -> None:
             pass
 
 
+@dataclass
+class _Entities:
+    """The entities of the executor's nodes as of one rebuild, held in use, and their wait set."""
+
+    key: tuple[int, ...]
+    subscriptions: list
+    timers: list
+    services: list
+    guards: list
+    events: list  # QoS event handlers
+    waitables: list  # every other waitable
+    wait_set: object = None
+    holds: ExitStack = field(default_factory=ExitStack)
+
+
 class LeanExecutor(Executor):
-    def spin_once(self, timeout_sec: float | None = None) -> None:
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)
+        self._entities: _Entities | None = None
+
+    def _gather(self) -> tuple[tuple[int, ...], list, list, list, list, list]:
         nodes = self.get_nodes()
         subscriptions = [s for n in nodes for s in n.subscriptions]
         timers = [t for n in nodes for t in n.timers]
         services = [s for n in nodes for s in n.services]
         waitables = [w for n in nodes for w in n.waitables]
         guards = [g for n in nodes for g in n.guards] + [self._guard, self._sigint_gc]
-        with ExitStack() as handles:
-            try:
-                for entity in (*subscriptions, *timers, *services, *guards):
-                    handles.enter_context(entity.handle)
-                for waitable in waitables:
-                    handles.enter_context(waitable)
-            except InvalidHandle:
-                return  # an entity is being destroyed: the next call sees the nodes as they are now
-            events = sum(w.get_num_entities().num_events for w in waitables)
-            counts = [
-                len(subscriptions) + sum(w.get_num_entities().num_subscriptions for w in waitables),
-                len(guards) + sum(w.get_num_entities().num_guard_conditions for w in waitables),
-                len(timers) + sum(w.get_num_entities().num_timers for w in waitables),
-                sum(w.get_num_entities().num_clients for w in waitables),
-                len(services) + sum(w.get_num_entities().num_services for w in waitables),
-            ]
-            handles.enter_context(self._context.handle)
-            wait_set = _rclpy.WaitSet(*counts, events, self._context.handle)
-            wait_set.clear_entities()
-            for subscription in subscriptions:
-                wait_set.add_subscription(subscription.handle)
-            for timer in timers:
-                wait_set.add_timer(timer.handle)
-            for service in services:
-                wait_set.add_service(service.handle)
-            for guard in guards:
-                wait_set.add_guard_condition(guard.handle)
+        key = tuple(map(id, (*subscriptions, *timers, *services, *waitables, *guards)))
+        return key, subscriptions, timers, services, guards, waitables
+
+    def _release(self) -> None:
+        if self._entities is not None:
+            self._entities.holds.close()
+            self._entities = None
+
+    def _rebuild(self) -> _Entities | None:
+        """The current entities, in use, with a wait set sized for them (None if one is being destroyed)."""
+        key, subscriptions, timers, services, guards, waitables = self._gather()
+        if self._entities is not None and self._entities.key == key:
+            return self._entities
+        self._release()
+        events = [w for w in waitables if isinstance(w, EventHandler)]
+        others = [w for w in waitables if not isinstance(w, EventHandler)]
+        entities = _Entities(key, subscriptions, timers, services, guards, events, others)
+        try:
+            for entity in (*subscriptions, *timers, *services, *guards):
+                entities.holds.enter_context(entity.handle)
             for waitable in waitables:
-                waitable.add_to_wait_set(wait_set)
-            wait_set.wait(timeout_sec_to_nsec(timeout_sec))
-            if self._is_shutdown:
-                return
-            if not self._context.ok():
-                raise ExternalShutdownException()
-            ready_waitables = [w for w in waitables if w.is_ready(wait_set)]
-            ready_timers = set(wait_set.get_ready_entities("timer"))
-            ready_subscriptions = set(wait_set.get_ready_entities("subscription"))
-            ready_services = set(wait_set.get_ready_entities("service"))
-            ready_guards = set(wait_set.get_ready_entities("guard_condition"))
-            data = [(w, w.take_data()) for w in ready_waitables]
-        for timer in timers:
+                entities.holds.enter_context(waitable)
+            entities.holds.enter_context(self._context.handle)
+        except InvalidHandle:
+            entities.holds.close()
+            return None  # an entity is being destroyed: the next call sees the nodes as they are now
+        counts = [w.get_num_entities() for w in others]
+        entities.wait_set = _rclpy.WaitSet(
+            len(subscriptions) + sum(c.num_subscriptions for c in counts),
+            len(guards) + sum(c.num_guard_conditions for c in counts),
+            len(timers) + sum(c.num_timers for c in counts),
+            sum(c.num_clients for c in counts),
+            len(services) + sum(c.num_services for c in counts),
+            len(events) + sum(c.num_events for c in counts),
+            self._context.handle,
+        )
+        self._entities = entities
+        return entities
+
+    def shutdown(self, timeout_sec: float | None = None) -> bool:
+        done = super().shutdown(timeout_sec)
+        self._release()
+        return done
+
+    def spin_once(self, timeout_sec: float | None = None) -> None:
+        e = self._rebuild()
+        if e is None:
+            return
+        wait_set = e.wait_set
+        wait_set.clear_entities()
+        for subscription in e.subscriptions:
+            wait_set.add_subscription(subscription.handle)
+        for timer in e.timers:
+            wait_set.add_timer(timer.handle)
+        for service in e.services:
+            wait_set.add_service(service.handle)
+        for guard in e.guards:
+            wait_set.add_guard_condition(guard.handle)
+        for waitable in (*e.events, *e.waitables):
+            waitable.add_to_wait_set(wait_set)
+        wait_set.wait(timeout_sec_to_nsec(timeout_sec))
+        if self._is_shutdown:
+            self._release()
+            return
+        if not self._context.ok():
+            self._release()
+            raise ExternalShutdownException()
+        ready_waitables = [w for w in (*e.events, *e.waitables) if w.is_ready(wait_set)]
+        ready_timers = set(wait_set.get_ready_entities("timer"))
+        ready_subscriptions = set(wait_set.get_ready_entities("subscription"))
+        ready_services = set(wait_set.get_ready_entities("service"))
+        ready_guards = set(wait_set.get_ready_entities("guard_condition"))
+        data = [(w, w.take_data()) for w in ready_waitables]
+        for timer in e.timers:
             if timer.handle.pointer in ready_timers and timer.handle.is_timer_ready():
                 timer.handle.call_timer()
                 timer.callback()
-        for subscription in subscriptions:
+        for subscription in e.subscriptions:
             if subscription.handle.pointer in ready_subscriptions:
                 try:
                     taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
@@ -95,12 +155,12 @@ class LeanExecutor(Executor):
                         subscription.callback(taken[0])
                     else:
                         subscription.callback(*taken)
-        for service in services:
+        for service in e.services:
             if service.handle.pointer in ready_services:
                 request, header = service.handle.service_take_request(service.srv_type.Request)
                 if header is not None:
                     service.send_response(service.callback(request, service.srv_type.Response()), header)
-        for guard in guards[:-2]:
+        for guard in e.guards[:-2]:
             if guard.handle.pointer in ready_guards and guard.callback is not None:
                 guard.callback()
         for waitable, taken in data:

@@ -14,10 +14,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from rclpy.node import Node
-
 from iauv_common import contract
 from iauv_common.parameter_files import package_defaults
+from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED
 from iauv_common.validation import Schema, field
@@ -31,7 +30,7 @@ class StackNodeConfig(Schema):
     )
 
 
-class StackNode(Node):
+class StackNode(LeanNode):
     def __init__(self, name: str, **node_options: object) -> None:
         super().__init__(name, **node_options)
         self.stack_config = node_config(self, StackNodeConfig, package_defaults("iauv_common", "stack_node"))
