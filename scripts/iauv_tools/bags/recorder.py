@@ -29,7 +29,7 @@ from iauv_common import contract
 from iauv_common.message_definitions import known
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
-from iauv_common.ros.qos import LATCHED
+from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -38,7 +38,7 @@ from iauv_msgs.msg import Readiness, SimulatorInfo
 from iauv_tools.bags.writer import BagWriter, QosDict
 from iauv_tools.cli import build_parser
 
-SKIP = {"/rosout", "/parameter_events"}  # ROS housekeeping, as ros2 bag record leaves them out
+SKIP = set(contract.ROS_HOUSEKEEPING)  # as ros2 bag record leaves them out
 DISK_FULL = 3  # exit status
 
 
@@ -101,11 +101,15 @@ class Recorder(LeanNode):
         self.ready_namespace = ready_namespace.rstrip("/") if ready_namespace else None
         self.simulator: SimulatorInfo | None = None
         self.ready_pub = None
-        self.declared: bool | None = None
+        self.declared: tuple[bool, tuple[str, ...]] | None = None
+        self.announced: set[str] = set()  # topics the stack's nodes say they publish (stack/node_ready)
         if self.ready_namespace is not None:
             self.ready_pub = self.create_publisher(Readiness, f"{self.ready_namespace}/{contract.NODE_READY}", LATCHED)
             self.create_subscription(
                 SimulatorInfo, f"{self.ready_namespace}/{contract.SIMULATOR_INFO}", self.on_simulator, LATCHED
+            )
+            self.create_subscription(
+                Readiness, f"{self.ready_namespace}/{contract.NODE_READY}", self.on_node_ready, LATCHED_PER_PUBLISHER
             )
         self.discover()
         # Steady-clock polling: on sim time the timer would not fire before the first /clock, and the
@@ -144,12 +148,19 @@ class Recorder(LeanNode):
         self.simulator = info
         self.discover()
 
+    def on_node_ready(self, message: Readiness) -> None:
+        fresh = set(message.published_topics) - self.announced
+        if fresh:
+            self.announced |= fresh
+            self.discover()
+
     def waiting_for(self) -> list[str]:
+        """The topics of the simulator and of the stack's nodes that are not subscribed yet (with a publisher)."""
         if self.simulator is None:
             return [f"{self.ready_namespace}/{contract.SIMULATOR_INFO}"]
         return [
             topic
-            for topic in self.simulator.published_topics
+            for topic in sorted(set(self.simulator.published_topics) | self.announced)
             if self.wanted(topic)
             and topic not in self.unknown
             and (
@@ -165,13 +176,15 @@ class Recorder(LeanNode):
             self.discover()
             missing = self.waiting_for()
         ready = not missing
-        if ready == self.declared:
+        recorded = tuple(sorted(self.channels))
+        if (ready, recorded) == self.declared:
             return
-        self.declared = ready
+        self.declared = (ready, recorded)
         detail = (
             "" if ready else f"not subscribed yet to {', '.join(missing[:5])}" + (" ..." if len(missing) > 5 else "")
         )
         message = Readiness(node=self.get_fully_qualified_name(), ready=ready, detail=detail)
+        message.recorded_topics = list(recorded)
         message.contract_version = contract.CONTRACT_VERSION
         self.ready_pub.publish(message)
 

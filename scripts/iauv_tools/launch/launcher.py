@@ -59,17 +59,20 @@ class NodeProcess:
             self.handle.close()
 
 
-def ros_arguments(parameter_files: list[Path]) -> list[str]:
-    """--ros-args for a process of the stack: the namespace, sim time, its parameter files."""
-    arguments = ["--ros-args", "-r", f"__ns:={NAMESPACE}", "-p", "use_sim_time:=true"]
+def ros_arguments(parameter_files: list[Path], sim_time: bool = True) -> list[str]:
+    """--ros-args for a process of the stack: the namespace, sim time (not for the simulator, which keeps
+    the time itself), its parameter files."""
+    arguments = ["--ros-args", "-r", f"__ns:={NAMESPACE}"] + (["-p", "use_sim_time:=true"] if sim_time else [])
     for path in parameter_files:
         arguments += ["--params-file", str(path)]
     return arguments
 
 
-def node_process(package: str, executable: str, name: str, parameter_files: list[Path], logs: Path) -> NodeProcess:
+def node_process(
+    package: str, executable: str, name: str, parameter_files: list[Path], logs: Path, sim_time: bool = True
+) -> NodeProcess:
     """One installed executable of a package."""
-    command = [str(environment.INSTALL / "lib" / package / executable), *ros_arguments(parameter_files)]
+    command = [str(environment.INSTALL / "lib" / package / executable), *ros_arguments(parameter_files, sim_time)]
     return NodeProcess(name, command, logs / f"{name}.log")
 
 

@@ -270,10 +270,11 @@ def run(arguments: Any, console: Console) -> int:
     )
     processes = [recorder, *stack_processes(config, arguments, files, logs)]
     if not arguments.external_sim:
-        processes.append(node_process("iauv_sim", "simulator", "simulator", [files[n] for n in SIMULATOR_FILES], logs))
+        simulator_files = [files[n] for n in SIMULATOR_FILES]
+        processes.append(node_process("iauv_sim", "simulator", "simulator", simulator_files, logs, sim_time=False))
     say(f"output in {out} (ROS_DOMAIN_ID {os.environ['ROS_DOMAIN_ID']})")
     # No rclpy signal handlers: SIGINT and SIGTERM become KeyboardInterrupt here (main).
-    rclpy.init(args=["--ros-args", "-p", "use_sim_time:=true"], signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # the monitor's sim time is the phases' stamps
     monitor = MissionMonitor()
     executor = LeanExecutor()
     executor.add_node(monitor)

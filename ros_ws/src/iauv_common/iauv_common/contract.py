@@ -96,6 +96,7 @@ GRIPPER_COMMAND = "gripper/command"
 COMMAND_TOPICS: tuple[str, ...] = (THRUST_COMMAND, ARM_COMMAND, GRIPPER_COMMAND)  # what a tick waits for
 
 # -- start-up handshake (contract v2) --------------------------------------------------------------
+ROS_HOUSEKEEPING = ("/rosout", "/parameter_events")  # every node publishes them; recorders leave them out
 NODE_READY = "stack/node_ready"  # each participant's iauv_msgs/Readiness, latched
 STACK_READY = "stack/ready"  # the sequencer's verdict over every participant, latched
 

@@ -69,15 +69,35 @@ class Sequencer(TickedNode):
         if hasattr(self, "readiness"):
             self.publish_stack_readiness()
 
+    def unrecorded(self) -> list[str]:
+        """What a recorder among the participants is not subscribed to yet, of the topics the
+        participants and the sequencer publish (so that the bag holds every tick of every one)."""
+        published = {p.topic_name for p in self.publishers} - set(contract.ROS_HOUSEKEEPING)
+        for name in self.participants:
+            if name in self.readiness:
+                published |= set(self.readiness[name].published_topics)
+        lines = []
+        for name in sorted(self.participants):
+            message = self.readiness.get(name)
+            if message is not None and message.recorded_topics:
+                missing = sorted(published - set(message.recorded_topics))
+                if missing:
+                    lines.append(
+                        f"{name}: not yet subscribed to {', '.join(missing[:4])}" + " ..." * (len(missing) > 4)
+                    )
+        return lines
+
     def publish_stack_readiness(self) -> None:
         waiting = sorted(n for n in self.participants if not (n in self.readiness and self.readiness[n].ready))
         own = self.waiting_for()
-        ready = not waiting and not own
+        unrecorded = [] if waiting else self.unrecorded()
+        ready = not waiting and not own and not unrecorded
         if ready == self.stack_is_ready and ready:
             return
         detail = "; ".join(
             [f"{self.get_name()}: {', '.join(own)}"] * bool(own)
             + [f"{n}: {self.readiness[n].detail}" if n in self.readiness else f"{n} (not started)" for n in waiting]
+            + unrecorded
         )
         message = Readiness(node="stack", ready=ready, detail=detail, contract_version=contract.CONTRACT_VERSION)
         message.header.stamp = self.get_clock().now().to_msg()

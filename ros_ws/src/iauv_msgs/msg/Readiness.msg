@@ -7,3 +7,7 @@ string node                 # the participant's fully qualified node name, or "s
 bool ready
 string detail               # what it still waits for, when not ready
 uint8 contract_version
+string[] published_topics   # every topic the node publishes (fully qualified), so that a recorder can
+                            # subscribe to them before the first tick
+string[] recorded_topics    # a recorder's: every topic it is subscribed to; the stack is ready only
+                            # when each recorder among the participants records every participant's topics

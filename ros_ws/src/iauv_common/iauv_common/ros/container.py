@@ -4,7 +4,9 @@ hosts components (`scripts/iauv run iauv_common container MODULE:CLASS ... [--ro
 The nodes share the process's ROS arguments: a namespace remap applies to all of them, and a
 --params-file entry applies to the node whose fully qualified name it carries. Messages between them
 still go through the middleware (rclpy has no intra-process transport), but in one participant and
-without a process switch; docs/architecture.md gives the measured difference.
+without a process switch; docs/architecture.md gives the measured difference. With use_sim_time the
+nodes share one /clock subscription (share_sim_time): each of its own would deserialise every tick's
+/clock once more.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from collections.abc import Callable
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.time_source import TimeSource
 from rclpy.utilities import remove_ros_args
 
 from iauv_common.ros.executor import LeanExecutor
@@ -29,6 +33,20 @@ def node_factory(spec: str) -> Callable[[], Node]:
     if not module or not name:
         raise ValueError(f"{spec!r}: expected package.module:Class")
     return getattr(importlib.import_module(module), name)
+
+
+def share_sim_time(nodes: list[Node]) -> TimeSource | None:
+    """Drive every node's clock from one /clock subscription (on the first node) when the nodes use sim
+    time; their own time sources then stand down (their use_sim_time parameter reads false)."""
+    if not nodes or not nodes[0].get_parameter("use_sim_time").value:
+        return None
+    for node in nodes:
+        node.set_parameters([Parameter("use_sim_time", value=False)])
+    source = TimeSource(node=nodes[0])
+    for node in nodes:
+        source.attach_clock(node.get_clock())
+    source.ros_time_is_active = True
+    return source
 
 
 def main(args: list[str] | None = None) -> None:
@@ -49,6 +67,7 @@ def main(args: list[str] | None = None) -> None:
         for factory in factories:
             nodes.append(factory())
             executor.add_node(nodes[-1])
+        clock = share_sim_time(nodes)  # noqa: F841 - kept alive while the nodes spin
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

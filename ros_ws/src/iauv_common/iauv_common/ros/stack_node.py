@@ -36,7 +36,7 @@ class StackNode(LeanNode):
         self.stack_config = node_config(self, StackNodeConfig, package_defaults("iauv_common", "stack_node"))
         self.simulator: SimulatorInfo | None = None
         self.restarts = 0
-        self._readiness: tuple[bool, str] | None = None
+        self._readiness: tuple[bool, str, tuple[str, ...]] | None = None
         self._readiness_pub = self.create_publisher(Readiness, contract.NODE_READY, LATCHED)
         self.create_subscription(SimulatorInfo, contract.SIMULATOR_INFO, self._on_simulator_info, LATCHED)
 
@@ -54,13 +54,15 @@ class StackNode(LeanNode):
         return self.simulator.contract_version if self.simulator is not None else 1
 
     def update_readiness(self) -> None:
-        """Publish the node's readiness when it changed."""
+        """Publish the node's readiness (with the topics it publishes) when it changed."""
         missing = self.waiting_for()
-        state = (not missing, ", ".join(missing))
+        topics = sorted({p.topic_name for p in self.publishers} - set(contract.ROS_HOUSEKEEPING))
+        state = (not missing, ", ".join(missing), tuple(topics))
         if state == self._readiness:
             return
         self._readiness = state
         message = Readiness(node=self.get_fully_qualified_name(), ready=state[0], detail=state[1])
+        message.published_topics = topics
         message.contract_version = contract.CONTRACT_VERSION
         message.header.stamp = self.get_clock().now().to_msg()
         self._readiness_pub.publish(message)
