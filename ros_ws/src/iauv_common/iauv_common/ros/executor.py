@@ -19,6 +19,7 @@ It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait
 
 from __future__ import annotations
 
+import threading
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 
@@ -59,6 +60,7 @@ class LeanExecutor(Executor):
     def __init__(self, *args: object, **kwargs: object) -> None:
         super().__init__(*args, **kwargs)
         self._entities: _Entities | None = None
+        self._spinning = threading.Lock()  # held by the thread inside spin_once
 
     def _gather(self) -> tuple[tuple[int, ...], list, list, list, list, list]:
         nodes = self.get_nodes()
@@ -107,11 +109,30 @@ class LeanExecutor(Executor):
         return entities
 
     def shutdown(self, timeout_sec: float | None = None) -> bool:
-        done = super().shutdown(timeout_sec)
-        self._release()
+        """Wake the spinning thread, wait until it has left its wait, then destroy what it waited on.
+
+        rclpy's own shutdown destroys the executor's guard conditions at once; letting go of the
+        entities while another thread is still inside rcl_wait on them would free memory under it.
+        """
+        with self._shutdown_lock:
+            if not self._is_shutdown:
+                self._is_shutdown = True
+                self._guard.trigger()
+        if not self._spinning.acquire(timeout=-1 if timeout_sec is None else timeout_sec):
+            return False
+        try:
+            done = super().shutdown(timeout_sec)
+            self._release()
+        finally:
+            self._spinning.release()
         return done
 
     def spin_once(self, timeout_sec: float | None = None) -> None:
+        with self._spinning:
+            if not self._is_shutdown:
+                self._spin_once(timeout_sec)
+
+    def _spin_once(self, timeout_sec: float | None) -> None:
         e = self._rebuild()
         if e is None:
             return

@@ -1,0 +1,97 @@
+"""The lean executor (iauv_common.ros.executor): callbacks of one wait in creation order, entities added
+and destroyed while it spins, and a shutdown from another thread while it waits (which once freed the
+wait set's guard condition under rcl_wait and crashed the process)."""
+
+from __future__ import annotations
+
+import threading
+import time
+from contextlib import suppress
+
+import pytest
+import rclpy
+from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.lean_node import LeanNode
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException
+from std_msgs.msg import Int32
+
+from tests.support.ros_harness import wait_for
+
+pytestmark = pytest.mark.process
+
+
+@pytest.fixture
+def context():
+    ctx = Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+def _spin(executor: LeanExecutor) -> threading.Thread:
+    def run() -> None:
+        with suppress(ExternalShutdownException):
+            executor.spin()
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    return thread
+
+
+def test_messages_of_one_wait_are_handled_in_subscription_order(context: Context) -> None:
+    node = LeanNode("order", context=context)
+    seen: list[str] = []
+    publishers = {}
+    for name in ("first", "second", "third"):
+        node.create_subscription(Int32, name, lambda _m, n=name: seen.append(n), 10)
+        publishers[name] = node.create_publisher(Int32, name, 10)
+    executor = LeanExecutor(context=context)
+    executor.add_node(node)
+    wait_for(lambda: all(p.get_subscription_count() == 1 for p in publishers.values()))
+    for name in ("third", "first", "second"):  # published out of order, all before one wait
+        publishers[name].publish(Int32(data=1))
+    time.sleep(0.2)
+    executor.spin_once(timeout_sec=1.0)
+    assert seen == ["first", "second", "third"]
+    executor.shutdown()
+    node.destroy_node()
+
+
+def test_a_subscription_made_while_spinning_is_served_and_a_destroyed_one_is_not(context: Context) -> None:
+    node = LeanNode("changes", context=context)
+    executor = LeanExecutor(context=context)
+    executor.add_node(node)
+    thread = _spin(executor)
+    got: list[int] = []
+    subscription = node.create_subscription(Int32, "late", lambda m: got.append(m.data), 10)
+    publisher = node.create_publisher(Int32, "late", 10)
+    assert wait_for(lambda: publisher.get_subscription_count() == 1)
+    publisher.publish(Int32(data=7))
+    assert wait_for(lambda: got == [7])
+    node.destroy_subscription(subscription)
+    assert wait_for(lambda: publisher.get_subscription_count() == 0)
+    publisher.publish(Int32(data=8))
+    time.sleep(0.2)
+    assert got == [7]
+    executor.shutdown()
+    thread.join(5.0)
+    assert not thread.is_alive()
+    node.destroy_node()
+
+
+def test_a_timer_fires_and_a_shutdown_from_another_thread_ends_the_spin_every_time(context: Context) -> None:
+    node = LeanNode("timers", context=context)
+    ticks: list[int] = []
+    node.create_timer(0.001, lambda: ticks.append(1))
+    node.create_subscription(Int32, "busy", lambda _m: None, 10)
+    for _ in range(30):  # the spinning thread is inside rcl_wait, or between waits, when shutdown comes
+        executor = LeanExecutor(context=context)
+        executor.add_node(node)
+        thread = _spin(executor)
+        before = len(ticks)
+        assert wait_for(lambda before=before: len(ticks) > before)
+        assert executor.shutdown(timeout_sec=5.0)
+        thread.join(5.0)
+        assert not thread.is_alive()
+    node.destroy_node()
