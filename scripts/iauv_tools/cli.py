@@ -54,6 +54,35 @@ def positive_float(text: str) -> float:
     return value
 
 
+def port_number(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a port is a number in 1..65535, got {text!r}") from None
+    if not 1 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is a number in 1..65535, got {value}")
+    return value
+
+
+def add_live(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "live",
+        help="serve the running graph to Foxglove (WebSocket)",
+        description="Serve every topic of this ROS domain over the Foxglove WebSocket protocol, as the CDR "
+        "bytes it was published with and its ros2msg schema. Open it in Foxglove with 'Open connection' and "
+        "ws://127.0.0.1:PORT; docs/foxglove/iauv-layout.json is a ready layout.",
+    )
+    parser.add_argument("port", nargs="?", type=port_number, default=8765, help="port (default 8765)")
+    parser.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to listen on (default 127.0.0.1; another one exposes every topic, unauthenticated, to "
+        "whoever reaches it)",
+    )
+    parser.add_argument("--image-rate", type=float, default=5.0, help="images per second per topic (default 5)")
+    parser.add_argument("--use-sim-time", action="store_true", help="stamp messages with /clock")
+
+
 def add_mission(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
         "mission",
@@ -90,6 +119,14 @@ def add_mission(sub: argparse._SubParsersAction) -> None:
         "--external-sim",
         action="store_true",
         help="do not start our simulator; drive one that is already running and honours the contract",
+    )
+    parser.add_argument(
+        "--live",
+        nargs="?",
+        const=8765,
+        type=port_number,
+        metavar="PORT",
+        help="serve the mission live to Foxglove on ws://127.0.0.1:PORT (default 8765; README, 'Live view')",
     )
     parser.add_argument("--no-report", action="store_true", help="do not draw the figures at the end")
     parser.add_argument("--quiet", action="store_true", help="no progress line while running")
@@ -171,6 +208,37 @@ def add_bench(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--list", action="store_true", help="list the benchmarks")
 
 
+def add_campaign(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "campaign",
+        help="run a Monte Carlo campaign of missions on Dask",
+        description="Run every mission of SPEC (a grid and random draws over seed, speed, sensors, current, "
+        "object placement, stepping and the simulated robot) on a local Dask cluster, or on a running "
+        "scheduler; write results.parquet, results.csv and report.html. README, 'Campaigns'.",
+    )
+    parser.add_argument("spec", help="the campaign's YAML spec, e.g. campaigns/smoke.yaml")
+    parser.add_argument("--out", help="output folder (default: results/campaign-<name>)")
+    parser.add_argument("--workers", type=int, help="local worker processes, one mission each (default: the cores)")
+    parser.add_argument("--scheduler", help="a running Dask scheduler: tls://HOST:PORT, or tcp:// on loopback")
+    parser.add_argument("--insecure", action="store_true", help="allow plain tcp:// to another machine")
+    parser.add_argument("--tls-ca", help="CA certificate of the cluster (tls://)")
+    parser.add_argument("--tls-cert", help="this client's certificate (tls://)")
+    parser.add_argument("--tls-key", help="this client's private key (tls://)")
+    parser.add_argument("--resume", action="store_true", help="keep the runs already finished in --out")
+    parser.add_argument(
+        "--keep-bags", choices=("failed", "all", "none"), default="failed", help="whose bags to keep (default: failed)"
+    )
+
+
+def add_campaign_report(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "campaign-report",
+        help="redraw a campaign's report from its results",
+        description="Write report.html and the figures of a campaign folder from its results.parquet.",
+    )
+    parser.add_argument("directory", help="a campaign output folder")
+
+
 def add_docs(sub: argparse._SubParsersAction) -> None:
     sub.add_parser(
         "docs",
@@ -193,6 +261,9 @@ def build_parser() -> argparse.ArgumentParser:
         add_bag,
         add_report,
         add_bench,
+        add_campaign,
+        add_campaign_report,
+        add_live,
         add_docs,
     ):
         add(sub)

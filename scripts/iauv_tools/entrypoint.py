@@ -19,6 +19,9 @@ MODULE_COMMANDS = {
     "report": "iauv_tools.report",
     "bench": "iauv_tools.bench",
     "docs": "iauv_tools.parameter_docs",
+    "campaign": "iauv_tools.campaign",
+    "campaign-report": "iauv_tools.campaign.report",
+    "live": "iauv_tools.live",
 }
 
 

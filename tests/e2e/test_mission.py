@@ -68,3 +68,25 @@ def test_every_tick_is_answered_and_no_command_is_refused(mission: dict[str, Any
     assert timing["refused"] == {} and timing["rejected"] == {} and timing["safe_state"] == []
     assert mission["metrics"]["timing"] == timing
     assert not mission["metrics"]["warnings"]
+
+
+def test_the_bag_holds_tf_and_tf_static_that_any_reader_reads(mission: dict[str, Any]) -> None:
+    """Issue 16: the robot's frames are in the bag, under the standard tf2_msgs type, for every tool."""
+    from iauv_common.message_definitions import stack_typestore
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([mission["out"] / "bag"], default_typestore=stack_typestore()) as reader:
+        types = {c.topic: c.msgtype for c in reader.connections}
+        assert types["/tf"] == types["/tf_static"] == "tf2_msgs/msg/TFMessage"
+        static = [c for c in reader.connections if c.topic == "/tf_static"]
+        (first,) = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=static)]
+        assert {t.child_frame_id for t in first.transforms} >= {"world_ned", "camera_optical", "imu_link"}
+        tf = [c for c in reader.connections if c.topic == "/tf"]
+        parents = {}
+        for count, (c, _, raw) in enumerate(reader.messages(connections=tf)):
+            for t in reader.deserialize(raw, c.msgtype).transforms:
+                parents[t.child_frame_id] = t.header.frame_id
+            if count > 50:
+                break
+        assert parents["ground_truth/base_link"] == "world" and parents["odom"] == "world"
+        assert parents["base_link"] == "odom" and parents["object"] == "world"

@@ -84,3 +84,19 @@ def test_an_output_directory_holding_a_mission_is_refused(tmp_path: Path) -> Non
     (tmp_path / "bag").mkdir()
     result = mission("--out", str(tmp_path))
     assert result.returncode == 2 and "holds a mission already" in result.stderr
+
+
+def test_a_live_port_in_use_or_out_of_range_is_refused_before_anything_starts(tmp_path: Path) -> None:
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        result = mission("--live", str(port), "--out", str(tmp_path / "out"))
+        assert result.returncode == 2 and f"--live: port {port} on 127.0.0.1 is in use" in result.stderr
+        assert not (tmp_path / "out" / "logs").exists()
+        alone = subprocess.run([IAUV, "live", str(port)], capture_output=True, text=True, timeout=120)
+        assert alone.returncode == 2 and f"port {port} on 127.0.0.1 is in use" in alone.stderr
+    result = mission("--live", "70000", "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and "a port is a number in 1..65535, got 70000" in result.stderr

@@ -53,7 +53,10 @@ def recorded(bag: Path) -> dict[str, list[bytes]]:
         message = store.deserialize_cdr(m.data, m.msgtype)
         if m.topic in PLANS:
             message.planning_time = 0.0
-        messages[m.topic].append(store.serialize_cdr(message, m.msgtype))
+        topic = m.topic
+        if topic == "/tf":  # two publishers (simulator, navigation) whose messages interleave as they come
+            topic = f"/tf from {message.transforms[0].header.frame_id} to {message.transforms[0].child_frame_id}"
+        messages[topic].append(store.serialize_cdr(message, m.msgtype))
     return messages
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 from iauv_common.parameter_files import merge
-from iauv_mission.report import bag_of, mission_context
+from iauv_mission.report import analysis_end_ns, bag_of, mission_context
 
 from iauv_tools.launch.mission_config import parameter_file
 from tests.support import configuration
@@ -38,3 +38,14 @@ def test_the_bag_is_found_in_a_mission_directory_or_is_the_directory(tmp_path: P
     assert bag_of(tmp_path / "bag") == tmp_path / "bag"
     with pytest.raises(FileNotFoundError, match="no bag"):
         bag_of(tmp_path / "bag" / "nothing")
+
+
+def test_a_run_is_analysed_until_its_final_phase_plus_the_post_completion_time() -> None:
+    """The bag of a mission ends when its processes stop, a little later or sooner from run to run; the
+    metrics stop at a sim time fixed by the run (issue 17: same seed, same metrics)."""
+    transitions = [{"time": 0.0, "phase": "NAVIGATION"}, {"time": 19.59, "phase": "COMPLETED"}]
+    assert analysis_end_ns({"transitions": transitions, "post_completion_time": 5.0}) == 24_590_000_000
+    aborted = [*transitions[:1], {"time": 8.0, "phase": "ABORTED"}, {"time": 1.0, "phase": "RESTART"}]
+    assert analysis_end_ns({"transitions": aborted, "post_completion_time": 0.5}) == 8_500_000_000
+    assert analysis_end_ns({"transitions": transitions}) is None  # a mission.json of before
+    assert analysis_end_ns({"transitions": transitions[:1], "post_completion_time": 5.0}) is None

@@ -1,16 +1,19 @@
 """The navigation node in the real simulator with the paper's sensor noise: 60 s of the navigation
 phase (the vehicle accelerates to 0.25 m/s and cruises), against ground truth; the DVL is silenced for
-5 s (30-35 s) by a relay between the simulator and the filter."""
+5 s (30-35 s) by a relay between the simulator and the filter. Its /tf (REP-105) composes to its
+estimates."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 from geometry_msgs.msg import TwistWithCovarianceStamped
+from iauv_common.geometry import homogeneous, quaternion_to_matrix
 from iauv_common.ros.qos import RELIABLE
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
+from tf2_msgs.msg import TFMessage
 
 from iauv_msgs.msg import MissionPhase
 from tests.support.ros_harness import Recorder, harness, run_simulator, stamp_ns, wait_for
@@ -44,13 +47,32 @@ def errors() -> dict[str, np.ndarray]:
         h.add(DvlRelay(context=h.context, namespace="iauv"))
         nodes = start_stack(h, MissionPhase.NAVIGATION, ideal=False, navigation_remaps={"dvl/twist": "dvl/relayed"})
         recorder = h.add(
-            Recorder(h.context, {"ground_truth/odom": (Odometry, RELIABLE), "navigation/odom": (Odometry, RELIABLE)})
+            Recorder(
+                h.context,
+                {
+                    "ground_truth/odom": (Odometry, RELIABLE),
+                    "navigation/odom": (Odometry, RELIABLE),
+                    "navigation/odom_local": (Odometry, RELIABLE),
+                    "/tf": (TFMessage, RELIABLE),
+                },
+            )
         )
         assert wait_for(lambda: nodes["simulator"].count_subscribers("/iauv/ground_truth/odom") > 0)
         run_simulator(nodes["simulator"], 60.0, timeout=1200.0)
         wait_for(lambda: False, timeout=0.5)
         truth = {stamp_ns(m): m for m in recorder.get("ground_truth/odom")}
         estimates = recorder.get("navigation/odom")
+        local = {stamp_ns(m): m for m in recorder.get("navigation/odom_local")}
+        transforms = [m for m in recorder.get("/tf") if m.transforms[0].header.frame_id == "world"]
+        transforms = [m for m in transforms if m.transforms[0].child_frame_id == "odom"]  # navigation's
+    chain_errors = []
+    by_stamp = {stamp_ns(m): m for m in estimates}
+    for message in transforms:
+        world_odom, odom_base = (matrix(t.transform.rotation, t.transform.translation) for t in message.transforms)
+        stamp = stamp_ns(message.transforms[0])
+        assert message.transforms[1].header.frame_id == "odom" and message.transforms[1].child_frame_id == "base_link"
+        chain_errors.append(np.abs(world_odom @ odom_base - pose(by_stamp[stamp])).max())
+        chain_errors.append(np.abs(odom_base - pose(local[stamp])).max())
     rows = []
     for estimate in estimates:
         stamp = stamp_ns(estimate)
@@ -63,7 +85,29 @@ def errors() -> dict[str, np.ndarray]:
             + list(vector(estimate.twist.twist.linear) - vector(t.twist.twist.linear))
         )
     table = np.array(rows)
-    return {"time": table[:, 0], "position": table[:, 1:4], "velocity": table[:, 4:7]}
+    return {
+        "time": table[:, 0],
+        "position": table[:, 1:4],
+        "velocity": table[:, 4:7],
+        "tf_count": len(transforms),
+        "estimate_count": len(estimates),
+        "tf_chain_error": max(chain_errors),
+    }
+
+
+def matrix(rotation: object, translation: object) -> np.ndarray:
+    q = np.array([rotation.x, rotation.y, rotation.z, rotation.w])
+    return homogeneous(quaternion_to_matrix(q), vector(translation))
+
+
+def pose(message: Odometry) -> np.ndarray:
+    return matrix(message.pose.pose.orientation, message.pose.pose.position)
+
+
+def test_navigation_tf_is_world_odom_then_odom_base_link_and_composes_to_the_estimates(errors: dict) -> None:
+    """REP-105: odom -> base_link is navigation/odom_local, world -> odom -> base_link navigation/odom."""
+    assert errors["tf_count"] == errors["estimate_count"] > 5000
+    assert errors["tf_chain_error"] < 1e-9
 
 
 def rms(values: np.ndarray) -> float:

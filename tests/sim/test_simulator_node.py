@@ -7,17 +7,20 @@ import threading
 import time
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
 from iauv_common.geodesy import geodetic_to_local
-from iauv_common.geometry import quaternion_to_matrix
+from iauv_common.geometry import homogeneous, quaternion_to_matrix
+from iauv_common.robot_model import RobotModel
 from iauv_common.ros.qos import LATCHED
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
+from tf2_msgs.msg import TFMessage
 
 from iauv_msgs.msg import ContactArray, Readiness, SimulatorInfo, ThrusterCommand
 from tests.support.configuration import robot, simulator
@@ -43,6 +46,9 @@ SENSORS = {
     "ground_truth/object": (Odometry, RELIABLE),
     "ground_truth/contacts": (ContactArray, RELIABLE),
     "/clock": (Clock, RELIABLE),
+    "/tf": (TFMessage, RELIABLE),
+    "/tf_static": (TFMessage, LATCHED),
+    "robot_description": (String, LATCHED),
 }
 # qos_profile_sensor_data keeps 5 samples; a test subscriber that briefly falls behind at 100 Hz
 # would lose some, so the tests subscribe to the best-effort topics with a deeper history.
@@ -185,6 +191,51 @@ def test_every_tick_has_its_joint_states_and_sim_time_only_grows(twenty_seconds:
     assert clock == sorted(clock) and len(set(clock)) == len(clock)
     ticks = sorted(stamp_ns(m) for m in twenty_seconds["joint_states"])
     assert ticks == [k * 10_000_000 for k in range(len(ticks))]  # tick k at k control periods, from 0
+
+
+def transform_matrix(t) -> np.ndarray:
+    r, p = t.transform.rotation, t.transform.translation
+    return homogeneous(quaternion_matrix(r), [p.x, p.y, p.z])
+
+
+def pose_matrix(m: Odometry) -> np.ndarray:
+    p = m.pose.pose.position
+    return homogeneous(quaternion_matrix(m.pose.pose.orientation), [p.x, p.y, p.z])
+
+
+def test_tf_has_every_link_at_every_tick_and_composes_to_the_true_poses(twenty_seconds: dict) -> None:
+    """The true vehicle, every URDF link and the object on /tf and /tf_static; the chain from world
+    through ground_truth/base_link and the joint transforms lands where Pinocchio puts each link from
+    joint_states, and world -> ground_truth/base_link and world -> object are the ground truth."""
+    (static,) = twenty_seconds["/tf_static"]
+    (description,) = twenty_seconds["robot_description"]
+    robot = RobotModel(description.data)
+    links = [f.name for f in robot.model.frames if f.type == pin.FrameType.BODY and f.name != "universe"]
+    fixed = {t.child_frame_id: t for t in static.transforms}
+    assert fixed["world_ned"].header.frame_id == "world"
+    by_stamp = {stamp_ns(m.transforms[0]): m for m in twenty_seconds["/tf"]}
+    odom = {stamp_ns(m): m for m in twenty_seconds["ground_truth/odom"]}
+    obj = {stamp_ns(m): m for m in twenty_seconds["ground_truth/object"]}
+    joints = {stamp_ns(m): m for m in twenty_seconds["joint_states"]}
+    assert set(by_stamp) == set(odom) and len(by_stamp) > 1900
+    for stamp in sorted(by_stamp)[::200]:
+        tree = {t.child_frame_id: t for t in by_stamp[stamp].transforms} | fixed
+        assert all(stamp_ns(t) == stamp for t in by_stamp[stamp].transforms)
+        assert set(links) - {"base_link"} <= set(tree), sorted(set(links) - set(tree))
+        np.testing.assert_allclose(
+            transform_matrix(tree["ground_truth/base_link"]), pose_matrix(odom[stamp]), atol=1e-9
+        )
+        np.testing.assert_allclose(transform_matrix(tree["object"]), pose_matrix(obj[stamp]), atol=1e-9)
+        state = joints[stamp]
+        q = robot.configuration(dict(zip(state.name, state.position, strict=True)))
+        world_base = transform_matrix(tree["ground_truth/base_link"])
+        for link in links:
+            chain, frame = np.eye(4), link
+            while frame != "base_link":
+                chain = transform_matrix(tree[frame]) @ chain
+                frame = tree[frame].header.frame_id
+            expected = world_base @ robot.placement_in_base(q, link).homogeneous
+            np.testing.assert_allclose(world_base @ chain, expected, atol=1e-6, err_msg=link)
 
 
 def test_robot_description_is_latched() -> None:

@@ -50,6 +50,7 @@ from iauv_tools.launch.mission_config import (
     load_mission_config,
     parameter_file,
 )
+from iauv_tools.live.port import port_problem
 
 RECORDER = "/iauv_tools/recorder"
 # The stack's nodes: (package, executable, class); the sequencer last.
@@ -238,6 +239,8 @@ def run(arguments: Any, console: Console) -> int:
     )
     out = output_directory(arguments.out)
     check_free_space(out, config)
+    if arguments.live is not None and (problem := port_problem("127.0.0.1", arguments.live)):
+        raise MissionError(f"--live: {problem}")
     lease = None
     if "ROS_DOMAIN_ID" not in os.environ:
         lease = acquire_domain_id()
@@ -269,6 +272,9 @@ def run(arguments: Any, console: Console) -> int:
         logs / "recorder.log",
     )
     processes = [recorder, *stack_processes(config, arguments, files, logs)]
+    if arguments.live is not None:
+        live = [sys.executable, "-m", "iauv_tools.live", str(arguments.live), "--use-sim-time"]
+        processes.append(NodeProcess("live", live, logs / "live.log"))
     if not arguments.external_sim:
         simulator_files = [files[n] for n in SIMULATOR_FILES]
         processes.append(node_process("iauv_sim", "simulator", "simulator", simulator_files, logs, sim_time=False))
@@ -293,6 +299,7 @@ def run(arguments: Any, console: Console) -> int:
         "external_sim": bool(arguments.external_sim),
         "processes": arguments.processes or config.mission.processes,
         "configuration": config.sources,
+        "post_completion_time": config.mission.post_completion_time,  # the report's analysis ends there
         "domain_id": int(os.environ["ROS_DOMAIN_ID"]),
     }
     started = time.monotonic()

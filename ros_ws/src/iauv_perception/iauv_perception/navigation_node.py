@@ -12,7 +12,9 @@ Beside it, navigation/odom_local (frame `odom`, as REP-105's odom frame) is the 
 absolute position fixes (GPS, pressure): IMU and DVL dead reckoning, which drifts by millimetres over a
 manipulation but never jumps. The controllers use it: the object's place relative to the vehicle is
 what the hand needs, and a GPS correction (sigma 1.2 m) moves the global estimate by centimetres in
-seconds. A filter whose state goes non-finite is set back to its last finite state, and says so.
+seconds. On /tf the two give REP-105's chain: odom -> base_link is the local estimate, world -> odom
+what the global one adds to it, so that world -> base_link is the global estimate. A filter whose
+state goes non-finite is set back to its last finite state, and says so.
 """
 
 from __future__ import annotations
@@ -21,16 +23,17 @@ import numpy as np
 from geometry_msgs.msg import TwistWithCovarianceStamped
 from iauv_common import contract
 from iauv_common.geodesy import geodetic_to_local
-from iauv_common.geometry import matrix_to_quaternion
+from iauv_common.geometry import homogeneous, matrix_to_quaternion
 from iauv_common.parameter_files import package_defaults
 from iauv_common.robot_model import RobotModel
-from iauv_common.ros.conversions import odometry, rotation_of, stamp_of, vector_of
+from iauv_common.ros.conversions import odometry, rotation_of, stamp_of, transform_of_matrix, vector_of
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import RELIABLE, SENSOR
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.ticked_node import Tick, TickedNode
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import FluidPressure, Imu, NavSatFix, NavSatStatus
+from tf2_msgs.msg import TFMessage
 
 from iauv_perception.config import NavigationParameters
 from iauv_perception.navigation_filter import FilterConfig, NavigationFilter
@@ -49,6 +52,7 @@ class Navigation(TickedNode):
         self.measurements: list[tuple[int, str, object]] = []
         self.odom_pub = self.create_publisher(Odometry, contract.NAVIGATION_ODOM, RELIABLE)
         self.local_pub = self.create_publisher(Odometry, contract.NAVIGATION_ODOM_LOCAL, RELIABLE)
+        self.tf_pub = self.create_publisher(TFMessage, contract.TF, RELIABLE)
         self.create_subscription(Imu, contract.IMU, self.on_imu, SENSOR)
         for topic, kind, message_type in (
             (contract.PRESSURE, "pressure", FluidPressure),
@@ -146,6 +150,20 @@ class Navigation(TickedNode):
                 )
         self.odom_pub.publish(estimate(self.filter, tick.stamp, contract.WORLD))
         self.local_pub.publish(estimate(self.local, tick.stamp, contract.ODOM))
+        self.tf_pub.publish(transforms(self.filter, self.local, tick.stamp))
+
+
+def transforms(world: NavigationFilter, odom: NavigationFilter, now: int) -> TFMessage:
+    """REP-105 on /tf: world -> odom (world_T_base @ inv(odom_T_base)) and odom -> base_link."""
+    world_base = homogeneous(world.rotation, world.position)
+    odom_base = homogeneous(odom.rotation, odom.position)
+    world_odom = world_base @ np.linalg.inv(odom_base)
+    return TFMessage(
+        transforms=[
+            transform_of_matrix(now, contract.WORLD, contract.ODOM, world_odom),
+            transform_of_matrix(now, contract.ODOM, contract.BASE_LINK, odom_base),
+        ]
+    )
 
 
 def estimate(f: NavigationFilter, now: int, frame: str) -> Odometry:

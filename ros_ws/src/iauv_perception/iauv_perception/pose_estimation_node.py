@@ -3,6 +3,11 @@
 For every image it publishes perception/object_pose (when a pose was found, with its covariance) and
 then perception/status, both stamped with the image. The marker layout is the object's description
 (iauv_common's config/object.yaml).
+
+An image that comes before any camera_info waits for it (the two are separate topics, and which of
+the first image and the first camera_info arrives first is the middleware's choice: estimating that
+image or not made two lockstep runs with one seed differ); it is answered "no camera_info yet" if
+the next image comes first.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ class PoseEstimation(StackNode):
         self.minimum_markers = d.minimum_markers
         self.pixel_sigma_floor = d.pixel_sigma_floor
         self.intrinsics: np.ndarray | None = None
+        self.waiting: Image | None = None  # an image that came before any camera_info
         self.pose_pub = self.create_publisher(PoseWithCovarianceStamped, contract.OBJECT_POSE, RELIABLE)
         self.status_pub = self.create_publisher(PoseEstimateStatus, contract.PERCEPTION_STATUS, RELIABLE)
         self.create_subscription(CameraInfo, contract.CAMERA_INFO, self.on_info, SENSOR)
@@ -45,13 +51,22 @@ class PoseEstimation(StackNode):
 
     def on_info(self, message: CameraInfo) -> None:
         self.intrinsics = np.asarray(message.k, dtype=float).reshape(3, 3)
+        if self.waiting is not None:
+            image, self.waiting = self.waiting, None
+            self.estimate(image)
 
     def on_image(self, message: Image) -> None:
+        if self.intrinsics is None:
+            if self.waiting is not None:
+                self.status_pub.publish(PoseEstimateStatus(header=self.waiting.header, message="no camera_info yet"))
+            self.waiting = message
+            return
+        self.estimate(message)
+
+    def estimate(self, message: Image) -> None:
         status = PoseEstimateStatus(header=message.header)
         if message.encoding != "rgb8":
             status.message = f"unsupported encoding {message.encoding} (rgb8 expected)"
-        elif self.intrinsics is None:
-            status.message = "no camera_info yet"
         else:
             pixels = np.frombuffer(message.data, dtype=np.uint8).reshape(message.height, message.width, 3)
             estimate, found, reason = estimate_pose(

@@ -22,8 +22,9 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
 from iauv_common import contract
 from iauv_common.contract import ARM_JOINTS, CONTRACT_VERSION, FINGER_JOINTS, FINGERS
+from iauv_common.geometry import homogeneous, rotation_about
 from iauv_common.parameter_files import package_defaults
-from iauv_common.ros.conversions import odometry, stamp_of, to_stamp
+from iauv_common.ros.conversions import odometry, stamp_of, to_stamp, transform_of_matrix, transform_stamped
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED, RELIABLE, SENSOR
@@ -34,6 +35,7 @@ from rclpy.executors import ExternalShutdownException
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 from iauv_msgs.msg import ContactArray, Readiness, SimulatorInfo, ThrusterCommand
@@ -41,6 +43,7 @@ from iauv_sim import ros_messages as msgs
 from iauv_sim.command_gate import ARM, GRIPPER, THRUSTERS, CommandGate
 from iauv_sim.commands import Fault, validate_efforts, validate_thrust
 from iauv_sim.config import SimulatorParameters, rate_parameters
+from iauv_sim.frame_tree import edge_transforms, joint_edges, links_of
 from iauv_sim.physics.model import Evaluation, IAUVModel
 from iauv_sim.ros_messages import diagonal_covariance
 from iauv_sim.scenario import build_scenario, place_initial_state
@@ -109,6 +112,10 @@ class Simulator(LeanNode):
         self.last_diagnostics = (time.monotonic(), 0)
         self.warned_publishers: set[str] = set()
         self.gt_odom, self.gt_object, self.gt_contacts = Odometry(), Odometry(), ContactArray()
+        edges = joint_edges(self.model.description.urdf)
+        self.fixed_edges = tuple(e for e in edges if e.fixed)
+        self.moving_edges = tuple(e for e in edges if not e.fixed)
+        self.moving_links = links_of(self.moving_edges)
 
         self.clock_pub = self.create_publisher(Clock, contract.CLOCK, RELIABLE)
         self.gps_pub = self.create_publisher(NavSatFix, contract.GPS, SENSOR)
@@ -128,6 +135,8 @@ class Simulator(LeanNode):
         self.gt_contacts_pub = self.create_publisher(ContactArray, contract.GROUND_TRUTH_CONTACTS, RELIABLE)
         self.markers_pub = self.create_publisher(MarkerArray, contract.SCENE_MARKERS, RELIABLE)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, contract.DIAGNOSTICS, RELIABLE)
+        self.tf_pub = self.create_publisher(TFMessage, contract.TF, RELIABLE)
+        self.tf_static_pub = self.create_publisher(TFMessage, contract.TF_STATIC, LATCHED)
         self.create_subscription(Float64MultiArray, contract.THRUST_COMMAND, self.on_thrust, RELIABLE)
         self.create_subscription(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, self.on_thrust_stamped, RELIABLE)
         self.create_subscription(JointState, contract.ARM_COMMAND, self.on_arm, RELIABLE)
@@ -135,6 +144,7 @@ class Simulator(LeanNode):
         self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
         self.description_pub.publish(String(data=self.model.description.urdf))
         self.simulator_info_pub.publish(self.simulator_info())
+        self.tf_static_pub.publish(self.static_transforms())
         self.get_logger().info(
             f"simulator ready: contract v{CONTRACT_VERSION}, {c.stepping} stepping, {c.control_period * 1e3:g} ms "
             f"ticks, {c.physics.scheme} at {c.physics.step:g} s, seed {c.seed}"
@@ -154,6 +164,29 @@ class Simulator(LeanNode):
         return info
 
     # -- commands --------------------------------------------------------------------------------
+    def static_transforms(self) -> TFMessage:
+        """The URDF's fixed joints and world -> world_ned, once (robot_state_publisher's /tf_static)."""
+        links = links_of(self.fixed_edges)
+        placements = dict(zip(links, self.model.core.frame_placements(list(links)), strict=True))
+        ned = homogeneous(rotation_about("x", np.pi), [0.0, 0.0, 0.0])
+        transforms = [transform_of_matrix(0, contract.WORLD, contract.WORLD_NED, ned)]
+        for edge, matrix in zip(self.fixed_edges, edge_transforms(self.fixed_edges, placements), strict=True):
+            transforms.append(transform_of_matrix(0, edge.parent, edge.child, matrix))
+        return TFMessage(transforms=transforms)
+
+    def true_transforms(self, now: int) -> TFMessage:
+        """The true vehicle (world -> ground_truth/base_link), the moving joints and the object."""
+        model = self.model
+        placements = dict(zip(self.moving_links, model.core.frame_placements(list(self.moving_links)), strict=True))
+        v, o = model.vehicle_state(), model.object_state()
+        transforms = [
+            transform_stamped(now, contract.WORLD, contract.GROUND_TRUTH_BASE, v.position, v.orientation),
+            transform_stamped(now, contract.WORLD, contract.OBJECT, o.position, o.orientation),
+        ]
+        for edge, matrix in zip(self.moving_edges, edge_transforms(self.moving_edges, placements), strict=True):
+            transforms.append(transform_of_matrix(now, edge.parent, edge.child, matrix))
+        return TFMessage(transforms=transforms)
+
     def reject(self, topic: str, fault: Fault, detail: str) -> None:
         key = (topic, fault)
         if key not in self.rejected:
@@ -287,6 +320,7 @@ class Simulator(LeanNode):
             self.gt_contacts_pub.publish(
                 msgs.contact_array(now, contract.WORLD, evaluation.contacts, message=self.gt_contacts)
             )
+            self.tf_pub.publish(self.true_transforms(now))
         if due["markers"]:
             self.markers_pub.publish(self.scene_markers.build(now, evaluation.contacts))
         self.publish_diagnostics(now)

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
+from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamped, Vector3
 from nav_msgs.msg import Odometry
 from numpy.typing import NDArray
 
@@ -68,6 +68,25 @@ def set_pose(target: Pose, position: Array, orientation: Array) -> None:
 
 def set_pose_from(target: Pose, pose: pin.SE3) -> None:
     set_pose(target, pose.translation, matrix_to_quaternion(pose.rotation))
+
+
+def transform_stamped(time_ns: int, parent: str, child: str, position: Array, orientation: Array) -> TransformStamped:
+    """The pose of `child` in `parent` as tf carries it: position [m], quaternion (x, y, z, w)."""
+    message = TransformStamped()
+    message.header.stamp = to_stamp(time_ns)
+    message.header.frame_id, message.child_frame_id = parent, child
+    set_transform(message.transform, position, orientation)
+    return message
+
+
+def set_transform(target: Transform, position: Array, orientation: Array) -> None:
+    set_xyz(target.translation, position)
+    set_quaternion(target.rotation, orientation)
+
+
+def transform_of_matrix(time_ns: int, parent: str, child: str, matrix: Array) -> TransformStamped:
+    """transform_stamped from a 4x4 homogeneous transform."""
+    return transform_stamped(time_ns, parent, child, matrix[:3, 3], matrix_to_quaternion(matrix[:3, :3]))
 
 
 def vector3(values: Array) -> Vector3:

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from iauv_common.atomic_files import write_json_atomically
+from iauv_common.contract import ENDED_PHASES
 from iauv_common.parameter_files import load_parameter_file, package_defaults
 
 from iauv_mission.report.figures import draw_all
@@ -45,8 +46,21 @@ def bag_of(directory: Path) -> Path:
     raise FileNotFoundError(f"{directory}: no bag (neither {directory / 'bag'} nor {directory} holds metadata.yaml)")
 
 
+def analysis_end_ns(outcome: dict[str, Any]) -> int | None:
+    """The sim time [ns] up to which a run is analysed: its final phase plus the post_completion_time it
+    ran with. The mission stops its processes on the wall clock, so the bag itself ends a little later
+    or sooner from run to run; cut there, two runs with the same seed give the same metrics."""
+    post = outcome.get("post_completion_time")
+    ended = [t for t in outcome.get("transitions") or [] if t["phase"] in {p.name for p in ENDED_PHASES}]
+    if post is None or not ended:
+        return None
+    return round((ended[-1]["time"] + post) * 1e9)
+
+
 def write_report(directory: Path) -> dict[str, Any]:
-    series = load_series(bag_of(directory))
+    outcome_file = directory / "mission.json"
+    outcome = json.loads(outcome_file.read_text()) if outcome_file.is_file() else {}
+    series = load_series(bag_of(directory), analysis_end_ns(outcome))
     reference_speed = float(series.reference.linear[:, 0].max()) if len(series.reference.time) else 0.0
     metrics = compute_metrics(series, mission_context(directory, reference_speed))
     metrics["figures"] = [str(p.relative_to(directory)) for p in draw_all(series, directory / "figures")]

@@ -141,9 +141,10 @@ def trajectory(rows: list[tuple[int, Any]], start: int) -> Trajectory:
     )
 
 
-def read_messages(bag: Path) -> tuple[dict[str, list[tuple[int, Any]]], int]:
+def read_messages(bag: Path, until_ns: int | None = None) -> tuple[dict[str, list[tuple[int, Any]]], int]:
     """Deserialized messages of TOPICS of the last run by topic (without the namespace), with their
-    header stamps (log times for messages without a header), and the number of restarts before it."""
+    header stamps (log times for messages without a header), and the number of restarts before it;
+    with `until_ns`, only those stamped at or before it (sim time [ns])."""
     messages: dict[str, list[tuple[int, Any]]] = defaultdict(list)
     latched: dict[str, list[tuple[int, Any]]] = {}
     restarts, last_log = 0, None
@@ -159,12 +160,14 @@ def read_messages(bag: Path) -> tuple[dict[str, list[tuple[int, Any]]], int]:
             message = reader.deserialize(raw, connection.msgtype)
             name = connection.topic.removeprefix(NAMESPACE)
             stamp = stamp_of(message) if hasattr(message, "header") else log_time  # log time: the recorder's sim clock
+            if until_ns is not None and stamp > until_ns and name != "robot_description":
+                continue
             messages[name].append((stamp, message))
     return messages, restarts
 
 
-def load_series(bag: Path) -> MissionSeries:
-    m, restarts = read_messages(bag)
+def load_series(bag: Path, until_ns: int | None = None) -> MissionSeries:
+    m, restarts = read_messages(bag, until_ns)
     if not m.get("ground_truth/odom"):
         raise ValueError(f"{bag} has no /iauv/ground_truth/odom: not a mission bag of our simulator")
     if not m.get("robot_description"):

@@ -1,0 +1,92 @@
+"""A campaign's results: one row per run, in Parquet (pyarrow) and CSV, and the statistics of its
+report (success rate per cell with its Wilson 95% interval, abort reasons by phase). Pure but for
+the files.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections import Counter, defaultdict
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.csv
+import pyarrow.parquet
+
+from iauv_tools.campaign.run import RESULT
+
+Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
+
+
+def wilson_interval(successes: int, runs: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson's score interval of a binomial proportion (95% for the default z); (0, 1) for no runs."""
+    if runs == 0:
+        return 0.0, 1.0
+    p = successes / runs
+    denominator = 1.0 + z * z / runs
+    centre = (p + z * z / (2 * runs)) / denominator
+    half = z * math.sqrt(p * (1.0 - p) / runs + z * z / (4 * runs * runs)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def collect_rows(out: Path) -> list[dict[str, Any]]:
+    """Every finished run's row under out/runs, in run order."""
+    rows = [json.loads(p.read_text()) for p in sorted((out / "runs").glob(f"*/{RESULT}"))]
+    return sorted(rows, key=lambda r: r["index"])
+
+
+def write_tables(out: Path, rows: list[dict[str, Any]]) -> None:
+    """results.parquet and results.csv, every column present in some row (missing values null)."""
+    columns: dict[str, None] = {}
+    for row in rows:
+        for key in row:
+            columns.setdefault(key)
+    table = pa.Table.from_pylist([{k: row.get(k) for k in columns} for row in rows])
+    pyarrow.parquet.write_table(table, out / "results.parquet")
+    pyarrow.csv.write_csv(table, out / "results.csv")
+
+
+def read_table(out: Path) -> list[dict[str, Any]]:
+    return pyarrow.parquet.read_table(out / "results.parquet").to_pylist()
+
+
+def swept_variables(rows: list[dict[str, Any]]) -> list[str]:
+    """The var_ columns that take more than one value."""
+    names = sorted({k for r in rows for k in r if k.startswith("var_")})
+    return [n for n in names if len({json.dumps(r.get(n)) for r in rows}) > 1]
+
+
+def cells(rows: list[dict[str, Any]], seed_name: str = "var_seed") -> list[dict[str, Any]]:
+    """Success per cell (the swept variables but the seed), with its Wilson interval."""
+    keys = [v for v in swept_variables(rows) if v != seed_name]
+    groups: dict[tuple, list[dict[str, Any]]] = defaultdict(list)
+    for row in rows:
+        groups[tuple(json.dumps(row.get(k)) for k in keys)].append(row)
+    table = []
+    for key, members in sorted(groups.items()):
+        successes = sum(bool(r["completed"]) for r in members)
+        low, high = wilson_interval(successes, len(members))
+        table.append(
+            {
+                **{k.removeprefix("var_"): json.loads(v) for k, v in zip(keys, key, strict=True)},
+                "runs": len(members),
+                "completed": successes,
+                "success_rate": successes / len(members),
+                "wilson_low": low,
+                "wilson_high": high,
+            }
+        )
+    return table
+
+
+def abort_reasons(rows: list[dict[str, Any]]) -> list[tuple[str, str, int]]:
+    """(phase it aborted in, reason, runs), most frequent first; timeouts and errors as their own phase."""
+    counts: Counter[tuple[str, str]] = Counter()
+    for row in rows:
+        if row["completed"]:
+            continue
+        phase = row["aborted_in"] or row["outcome"]
+        counts[(phase, (row["reason"] or "").splitlines()[-1][:160] if row["reason"] else "")] += 1
+    return [(phase, reason, n) for (phase, reason), n in counts.most_common()]

@@ -1,0 +1,60 @@
+"""`scripts/iauv live [PORT]`: serve the running graph (of this ROS domain) to Foxglove (iauv_tools.live.bridge).
+
+The port is checked before anything starts: one line and exit status 2 if it is taken or cannot be
+bound. SIGINT and SIGTERM stop the server.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+import foxglove
+import rclpy
+from iauv_common.ros.executor import LeanExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.parameter import Parameter
+
+from iauv_tools.cli import build_parser
+from iauv_tools.live.bridge import LiveBridge
+from iauv_tools.live.port import port_problem
+
+PROG = "scripts/iauv live"
+
+
+def main(argv: list[str]) -> int:
+    arguments = build_parser().parse_args(["live", *argv])
+    problem = port_problem(arguments.host, arguments.port)
+    if problem:
+        print(f"{PROG}: error: {problem}", file=sys.stderr)
+        return 2
+    server = foxglove.start_server(name="iauv", host=arguments.host, port=arguments.port)
+    print(f"[live] serving the graph on ws://{arguments.host}:{server.port} (Foxglove: Open connection)", flush=True)
+    rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    bridge = LiveBridge(server, arguments.image_rate)
+    bridge.set_parameters([Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
+    executor = LeanExecutor()
+    executor.add_node(bridge)
+    stop = {"requested": False}
+
+    def request_stop(*_: object) -> None:
+        stop["requested"] = True
+
+    signal.signal(signal.SIGTERM, request_stop)
+    signal.signal(signal.SIGINT, request_stop)
+    try:
+        while not stop["requested"]:
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
+        pass
+    finally:
+        print(f"[live] forwarded {bridge.forwarded} messages on {len(bridge.channels)} topics", flush=True)
+        executor.shutdown()
+        bridge.destroy_node()
+        server.stop()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,53 @@
+"""The campaign report (iauv_tools.campaign.report): the page's figures against the rows it is drawn
+from: the overall rate and its Wilson interval, a cell per setting, the abort reasons, the figures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from iauv_tools.campaign.report import write_campaign_report
+from iauv_tools.campaign.results import write_tables
+
+
+def rows() -> list[dict]:
+    out = []
+    for index, (speed, current, completed) in enumerate(
+        [
+            (0.1, "[0.0, 0.0, 0.0]", True),
+            (0.1, "[0.05, 0.0, 0.0]", True),
+            (0.25, "[0.0, 0.0, 0.0]", True),
+            (0.25, "[0.05, 0.0, 0.0]", False),
+        ]
+    ):
+        out.append(
+            {
+                "run_id": f"r{index}",
+                "index": index,
+                "var_speed": speed,
+                "var_current": current,
+                "completed": completed,
+                "outcome": "COMPLETED" if completed else "ABORTED",
+                "aborted_in": "" if completed else "LIFTING",
+                "reason": "" if completed else "grasp slipping",
+                "max_x_error": 0.005 * (index + 1),
+                "lift_at_end": 0.15 if completed else 0.0,
+                "wall_time": 60.0 + index,
+                "sim_time": 24.0,
+                "host": "here",
+                "folder": f"runs/000{index}-r{index}",
+            }
+        )
+    return out
+
+
+def test_the_report_gives_the_rate_cells_aborts_and_figures_of_the_rows(tmp_path: Path) -> None:
+    write_tables(tmp_path, rows())
+    page = write_campaign_report(tmp_path, "test").read_text()
+    assert "4 runs, 3 completed: success rate 75%, Wilson 95% interval" in page
+    assert "30% – 95%" in page  # wilson_interval(3, 4)
+    assert page.count("<td>1/1</td>") == 3 and page.count("<td>0/1</td>") == 1
+    assert "<td>LIFTING</td><td>grasp slipping</td><td>1</td>" in page
+    assert 'href="runs/0003-r3"' in page
+    figures = {p.name for p in (tmp_path / "figures").iterdir()}
+    assert {"success_speed_current.png", "x_error_and_lift_per_speed.png", "outcome_by_speed.png"} <= figures
+    assert page.count("data:image/png;base64,") == len(figures)

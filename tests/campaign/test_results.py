@@ -1,0 +1,51 @@
+"""Campaign results (iauv_tools.campaign.results): Wilson intervals, success per cell, abort reasons,
+and the Parquet and CSV tables."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+
+from iauv_tools.campaign.results import abort_reasons, cells, read_table, swept_variables, wilson_interval, write_tables
+
+
+def row(index: int, speed: float, seed: int, completed: bool, **extra: object) -> dict:
+    return {
+        "run_id": f"r{index}",
+        "index": index,
+        "var_speed": speed,
+        "var_seed": seed,
+        "completed": completed,
+        "outcome": "COMPLETED" if completed else "ABORTED",
+        "aborted_in": "" if completed else "GRASPING",
+        "reason": "" if completed else "grasping timed out after 10 s",
+        **extra,
+    }
+
+
+@pytest.mark.parametrize(
+    ("successes", "runs", "low", "high"),
+    [(0, 10, 0.0, 0.2775), (10, 10, 0.7225, 1.0), (5, 10, 0.2366, 0.7634), (20, 24, 0.6415, 0.9332)],
+)
+def test_wilson_interval_matches_the_textbook_values(successes: int, runs: int, low: float, high: float) -> None:
+    assert wilson_interval(successes, runs) == pytest.approx((low, high), abs=1e-4)
+
+
+def test_cells_group_the_seeds_of_each_setting_and_abort_reasons_count_by_phase() -> None:
+    rows = [row(0, 0.1, 1, True), row(1, 0.1, 2, True), row(2, 0.25, 1, True), row(3, 0.25, 2, False)]
+    assert swept_variables(rows) == ["var_seed", "var_speed"]
+    table = cells(rows)
+    assert [(c["speed"], c["runs"], c["completed"]) for c in table] == [(0.1, 2, 2), (0.25, 2, 1)]
+    assert table[1]["wilson_low"] == pytest.approx(wilson_interval(1, 2)[0])
+    assert abort_reasons(rows) == [("GRASPING", "grasping timed out after 10 s", 1)]
+
+
+def test_tables_hold_every_column_of_every_row(tmp_path: Path) -> None:
+    rows = [row(0, 0.1, 1, True, lift_at_end=0.16), row(1, 0.25, 1, False)]
+    write_tables(tmp_path, rows)
+    back = read_table(tmp_path)
+    assert back[0]["lift_at_end"] == 0.16 and back[1]["lift_at_end"] is None
+    with open(tmp_path / "results.csv") as file:
+        assert [r["run_id"] for r in csv.DictReader(file)] == ["r0", "r1"]

@@ -1,0 +1,55 @@
+"""One campaign run (iauv_tools.campaign.run): its row from what the mission wrote, an error or a
+timeout as such, and a finished run found again for --resume."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from iauv_tools.campaign.run import finished_result, result_row, run_directory
+
+RUN = {"run_id": "abc", "index": 3, "variables": {"seed": 2, "speed": 0.25, "current": [0.1, 0.0, 0.0]}}
+
+
+def mission_folder(root: Path, phase: str, transitions: list[str]) -> Path:
+    folder = run_directory(root, RUN)
+    (folder / "mission").mkdir(parents=True)
+    timing = {"unanswered_ticks": 0, "command_latency_ms": {"p99": 12.5}, "real_time_factor": 0.5}
+    outcome = {"phase": phase, "reason": "why", "sim_time": 20.0, "timing": timing}
+    outcome["transitions"] = [{"time": float(i), "phase": p, "reason": ""} for i, p in enumerate(transitions)]
+    (folder / "mission" / "mission.json").write_text(json.dumps(outcome))
+    metrics = {
+        "final_phase": phase,
+        "grasp": {"lift_at_end": 0.15, "held_at_end": True, "finger_force_max": [14.0, 15.5, 13.0]},
+        "vehicle": {"pose_error": {"x": {"max_abs": 0.004}}},
+        "arm": {"overall": {"rms": 0.05}},
+    }
+    (folder / "mission" / "metrics.json").write_text(json.dumps(metrics))
+    return folder
+
+
+def test_a_runs_row_carries_its_variables_outcome_and_figures(tmp_path: Path) -> None:
+    folder = mission_folder(tmp_path, "ABORTED", ["NAVIGATION", "TRACKING", "GRASPING", "ABORTED"])
+    row = result_row(RUN, folder, 1, False, 42.0)
+    assert row["var_seed"] == 2 and row["var_current"] == "[0.1, 0.0, 0.0]"
+    assert (row["status"], row["outcome"], row["completed"], row["aborted_in"]) == ("ok", "ABORTED", False, "GRASPING")
+    assert (row["lift_at_end"], row["max_x_error"], row["max_finger_force"]) == (0.15, 0.004, 15.5)
+    assert (row["command_latency_p99_ms"], row["wall_time"], row["folder"]) == (12.5, 42.0, "runs/0003-abc")
+
+
+def test_a_run_without_a_result_file_is_an_error_and_a_timeout_says_so(tmp_path: Path) -> None:
+    folder = run_directory(tmp_path, RUN)
+    folder.mkdir(parents=True)
+    (folder / "mission.log").write_text("Traceback ...\nRuntimeError: boom\n")
+    row = result_row(RUN, folder, 1, False, 3.0)
+    assert (row["status"], row["outcome"], row["completed"]) == ("error", "ERROR", False)
+    assert "RuntimeError: boom" in row["reason"]
+    assert result_row(RUN, folder, -9, True, 900.0)["status"] == "timeout"
+
+
+def test_a_finished_run_is_found_for_resume(tmp_path: Path) -> None:
+    assert finished_result(tmp_path, RUN) is None
+    folder = run_directory(tmp_path, RUN)
+    folder.mkdir(parents=True)
+    (folder / "result.json").write_text(json.dumps({"run_id": "abc", "completed": True}))
+    assert finished_result(tmp_path, RUN) == {"run_id": "abc", "completed": True}

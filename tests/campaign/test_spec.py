@@ -1,0 +1,85 @@
+"""Campaign specs (iauv_tools.campaign.spec): the runs a spec stands for, always the same ones, the
+--config each run makes, and one line per problem naming the key."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from iauv_common.parameter_files import package_defaults
+from iauv_common.validation import ConfigurationError
+
+from iauv_tools.campaign.spec import expand, load_spec
+
+DEFAULTS = package_defaults("iauv_sim", "scenario") | package_defaults("iauv_sim", "iauv")
+PAPER = {"name": "paper", "grid": {"speed": [0.1, 0.2, 0.25], "sensors": ["ideal", "noisy"], "seed": [1, 2, 3, 4]}}
+
+
+def test_a_grid_gives_every_combination_once_with_stable_ids_and_full_arguments() -> None:
+    runs = expand(load_spec(PAPER, "paper.yaml"), DEFAULTS)
+    assert len(runs) == 24
+    assert len({r.run_id for r in runs}) == 24
+    assert [r.run_id for r in expand(load_spec(PAPER, "paper.yaml"), DEFAULTS)] == [r.run_id for r in runs]
+    first = runs[0]
+    assert first.variables == {"seed": 1, "sensors": "ideal", "speed": 0.1}
+    assert first.arguments == ("--seed", "1", "--speed", "0.1", "--sensors", "ideal")
+    assert first.config == {}
+
+
+def test_draws_are_reproducible_and_a_drawn_current_has_its_magnitude_and_direction() -> None:
+    spec = {
+        "name": "r",
+        "grid": {"seed": [1, 2]},
+        "draws": {"count": 3, "seed": 5, "current_speed": [0.05, 0.1], "current_direction": [0.0, 6.28]},
+    }
+    runs = expand(load_spec(spec, "r.yaml"), DEFAULTS)
+    assert len(runs) == 6
+    again = expand(load_spec(spec, "r.yaml"), DEFAULTS)
+    assert [r.variables for r in runs] == [r.variables for r in again]
+    for run in runs:
+        current = run.config["parameters"]["simulator"]["scenario"]["current"]
+        assert 0.05 <= math.hypot(*current) <= 0.1 and current[2] == 0.0
+    other = dict(spec, draws=dict(spec["draws"], seed=6))
+    assert [r.variables for r in expand(load_spec(other, "r.yaml"), DEFAULTS)] != [r.variables for r in runs]
+
+
+def test_variables_set_the_simulators_parameters_from_its_defaults() -> None:
+    spec = {
+        "name": "m",
+        "grid": {"object_offset": [[0.1, -0.05]], "contact_stiffness": [2.0], "mass": [1.1], "sensors": [2.0]},
+        "config": {"mission": {"post_completion_time": 1.0}},
+    }
+    (run,) = expand(load_spec(spec, "m.yaml"), DEFAULTS)
+    simulator = run.config["parameters"]["simulator"]
+    x, y = DEFAULTS["scenario"]["object_position"]
+    assert simulator["scenario"]["object_position"] == pytest.approx([x + 0.1, y - 0.05])
+    assert simulator["scenario"]["model_error"] == {"mass": 1.1}
+    contact = DEFAULTS["robot"]["contact"]
+    assert simulator["robot"]["contact"]["stiffness"] == 2.0 * contact["stiffness"]
+    assert simulator["robot"]["contact"]["bristle_stiffness"] == 2.0 * contact["bristle_stiffness"]
+    gps = DEFAULTS["sensors"]["gps"]
+    assert simulator["sensors"]["gps"]["horizontal_sigma"] == 2.0 * gps["horizontal_sigma"]
+    assert "rate" not in simulator["sensors"]["gps"]
+    assert run.arguments[-2:] == ("--sensors", "noisy")
+    assert run.config["mission"] == {"post_completion_time": 1.0}
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ({"name": "x", "grid": {"sped": [0.1]}}, "grid.sped: unknown key; did you mean speed?"),
+        ({"name": "x", "grid": {"speed": ["fast"]}}, "grid.speed.0: input should be a valid number"),
+        ({"name": "x", "grid": {"speed": []}}, "grid.speed: list should have at least 1 item"),
+        ({"name": "x", "grid": {}}, "grid: empty, and no draws: the campaign has no run"),
+        ({"name": "x", "grid": {"speed": [0.1, 0.1]}}, "two runs have the same variables"),
+        (
+            {"name": "x", "grid": {"seed": [1]}, "draws": {"count": 2, "seed": 1, "mass": [2.0, 1.0]}},
+            "low 2.0 is above",
+        ),
+        ({"grid": {"seed": [1]}}, "name: missing"),
+    ],
+)
+def test_a_bad_spec_gives_one_line_naming_the_key(spec: dict, message: str) -> None:
+    with pytest.raises(ConfigurationError) as raised:
+        expand(load_spec(spec, "bad.yaml"), DEFAULTS)
+    assert any(message in p for p in raised.value.problems), raised.value.problems

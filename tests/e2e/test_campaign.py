@@ -1,0 +1,111 @@
+"""`scripts/iauv campaign` end to end (issue 18): a campaign on a local Dask cluster, whose table agrees
+with its runs' own metrics.json and whose two missions at once, each in a domain it leased, give the
+figures of the same mission run alone; and a campaign through a real scheduler with two workers, one
+of which is killed mid-run: its mission is retried on the other and the results are complete."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from iauv_tools.campaign.results import read_table
+from tests.support.missions import IAUV, MissionRunner
+
+pytestmark = [pytest.mark.process, pytest.mark.e2e]
+SPEC = """
+name: {name}
+grid:
+  speed: [0.25]
+  sensors: [ideal]
+  seed: {seeds}
+"""
+
+
+def campaign(tmp_path: Path, name: str, seeds: list[int], *options: str, **popen: Any) -> subprocess.Popen:
+    spec = tmp_path / f"{name}.yaml"
+    spec.write_text(SPEC.format(name=name, seeds=seeds))
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}  # each mission leases its own
+    command = [IAUV, "campaign", str(spec), "--out", str(tmp_path / name), *options]
+    return subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **popen)
+
+
+def metrics_of(out: Path, row: dict[str, Any]) -> dict[str, Any]:
+    return json.loads((out / row["folder"] / "mission" / "metrics.json").read_text())
+
+
+def test_a_local_campaign_table_agrees_with_its_runs_and_parallel_missions_match_one_alone(
+    tmp_path: Path, missions: MissionRunner
+) -> None:
+    process = campaign(tmp_path, "local", [1, 2], "--workers", "2")
+    output, _ = process.communicate(timeout=1200)
+    assert process.returncode == 0, output[-3000:]
+    out = tmp_path / "local"
+    rows = read_table(out)
+    assert [r["var_seed"] for r in rows] == [1, 2]
+    for row in rows:
+        metrics = metrics_of(out, row)
+        assert row["completed"] == (metrics["final_phase"] == "COMPLETED")
+        assert row["lift_at_end"] == metrics["grasp"]["lift_at_end"]
+        assert row["max_x_error"] == metrics["vehicle"]["pose_error"]["x"]["max_abs"]
+        assert row["max_finger_force"] == max(metrics["grasp"]["finger_force_max"])
+        assert row["bag"] == ""  # completed: its bag is not kept (--keep-bags failed)
+    report = (out / "report.html").read_text()
+    assert f"{len(rows)} runs, {sum(r['completed'] for r in rows)} completed" in report
+    assert report.count("data:image/png;base64,") >= 2
+    alone = missions("ideal", 0.25)["metrics"]  # seed 1, run alone
+    seed_one = metrics_of(out, rows[0])
+    assert seed_one["grasp"]["lift_at_end"] == pytest.approx(alone["grasp"]["lift_at_end"], abs=1e-9)
+    assert seed_one["vehicle"]["pose_error"] == pytest.approx(alone["vehicle"]["pose_error"], abs=1e-9)
+    domains = {json.loads((out / r["folder"] / "mission" / "mission.json").read_text())["domain_id"] for r in rows}
+    assert len(domains) == 2
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_campaign_on_a_scheduler_survives_a_killed_worker(tmp_path: Path) -> None:
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = dict(os.environ, DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES="1")
+    scheduler = subprocess.Popen(
+        ["dask", "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    worker_command = ["dask", "worker", address, "--nthreads", "1", "--no-nanny"]
+    worker_command += ["--host", "127.0.0.1", "--no-dashboard"]
+    workers = [
+        subprocess.Popen(worker_command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for _ in range(2)
+    ]
+    try:
+        process = campaign(tmp_path, "cluster", [3, 4], "--scheduler", address)
+        out = tmp_path / "cluster"
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline and len(list(out.glob("runs/*/mission.log"))) < 2:
+            time.sleep(0.5)
+        assert len(list(out.glob("runs/*/mission.log"))) == 2, "the two runs did not start"
+        time.sleep(5.0)  # both missions well under way
+        workers[0].send_signal(signal.SIGKILL)
+        output, _ = process.communicate(timeout=1500)
+        assert process.returncode == 0, output[-3000:]
+        rows = read_table(out)
+        assert sorted(r["var_seed"] for r in rows) == [3, 4]
+        assert all(r["status"] == "ok" for r in rows), [(r["status"], r["reason"]) for r in rows]
+        assert all(r["completed"] for r in rows), [r["reason"] for r in rows]
+    finally:
+        for p in (*workers, scheduler):
+            p.kill()
+            p.wait()

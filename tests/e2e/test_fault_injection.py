@@ -1,0 +1,93 @@
+"""Faults injected into one running mission (issue 17), its nodes in processes of their own: the pose
+estimator stopped for 2 s (SIGSTOP, then SIGCONT), a foreign publisher of thrust commands for 3 s, then
+the vehicle controller killed (SIGKILL). The mission ends in one final phase, the safe abort, with the
+reason; the simulator counted the foreign commands and saw the second publisher, the silent thrusters
+went to their safe state, and every result file is there and readable. A disk too small for the
+mission's bag is refused before anything starts."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+from iauv_common.ros.qos import RELIABLE
+from rclpy.context import Context
+from rclpy.node import Node
+
+from iauv_msgs.msg import ThrusterCommand
+from tests.e2e.test_mission_lifecycle import kill_leftovers, processes_naming, start_mission, wait_for
+from tests.support.missions import IAUV
+
+pytestmark = [pytest.mark.process, pytest.mark.e2e]
+
+
+def foreign_thrust(seconds: float) -> int:
+    """Publish full thrust stamped an hour ahead (no tick has that stamp) on the mission's topic."""
+    context = Context()
+    rclpy.init(context=context)
+    node = Node("intruder", context=context)
+    publisher = node.create_publisher(ThrusterCommand, "/iauv/thrusters/command_stamped", RELIABLE)
+    sent = 0
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        message = ThrusterCommand(thrust=[200.0] * 8)
+        message.header.stamp.sec = 3600
+        publisher.publish(message)
+        sent += 1
+        time.sleep(0.02)
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+    return sent
+
+
+def test_stopped_node_foreign_publisher_and_killed_controller_end_in_a_safe_abort(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    mission = start_mission(out, "--quiet", "--processes", "separate", "--seed", "2")
+    pose = ("iauv_perception/pose_estimation ", str(out))
+    vehicle = ("iauv_control/vehicle_controller ", str(out))
+    try:
+        assert wait_for(lambda: processes_naming(*vehicle) and (out / "logs" / "simulator.log").exists(), 120)
+        time.sleep(6.0)
+        for pid in processes_naming(*pose):
+            os.kill(pid, signal.SIGSTOP)
+        time.sleep(2.0)
+        for pid in processes_naming(*pose):
+            os.kill(pid, signal.SIGCONT)
+        assert foreign_thrust(3.0) > 100
+        for pid in processes_naming(*vehicle):
+            os.kill(pid, signal.SIGKILL)
+        _, errors = mission.communicate(timeout=300)
+        left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
+    finally:
+        kill_leftovers(out)
+    assert mission.returncode == 1, errors[-2000:]
+    assert not left, f"left behind: {left}"
+    outcome = json.loads((out / "mission.json").read_text())
+    assert outcome["phase"] == "ABORTED" and "vehicle_controller exited" in outcome["reason"], outcome
+    timing = outcome["timing"]
+    assert any("foreign" in key for key in timing["refused"]), timing["refused"]
+    assert timing["publishers"] or "publish on" in (out / "logs" / "simulator.log").read_text()
+    assert "thrusters" in timing["safe_state"], timing
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["final_phase"] == "ABORTED" and metrics["timing"]["refused"] == timing["refused"]
+    info = subprocess.run([IAUV, "bag", "info", str(out / "bag")], capture_output=True, text=True, timeout=60)
+    assert info.returncode == 0, info.stderr
+    for log in (out / "logs").iterdir():
+        assert "Traceback" not in log.read_text(), log.name
+
+
+def test_a_disk_too_small_for_the_bag_is_refused_before_anything_starts(tmp_path: Path) -> None:
+    config = tmp_path / "big.yaml"
+    config.write_text("mission: {bag_rate: 1.0e9}\n")  # 1 PB/s of bag
+    result = subprocess.run(
+        [IAUV, "mission", "--config", str(config), "--out", str(tmp_path / "out")], capture_output=True, text=True
+    )
+    assert result.returncode == 2 and "MB free, a mission needs about" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+    assert not (tmp_path / "out" / "logs").exists()
