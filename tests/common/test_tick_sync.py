@@ -104,3 +104,16 @@ def test_a_stamped_buffer_stays_in_stamp_order_whatever_the_arrival_order() -> N
     assert buffer.latest_at_or_before(6) == (5, 50) and buffer.latest_at_or_before(100) == (9, 90)
     buffer.prune(4)
     assert buffer.stamps() == [5, 7, 9] and buffer.at(3) is None
+
+
+def test_a_tick_waits_for_a_sensor_sample_stamped_within_its_period_even_if_it_lags_the_tick() -> None:
+    sync = TickSynchronizer(tick_period=["imu"])
+    sync.start_tick(T0)
+    assert sync.missing() == ["imu"]
+    sync.note("imu", T0)
+    assert sync.ready() == T0
+    sync.answer(T0)
+    sync.start_tick(T1)
+    assert sync.missing() == ["imu"]  # the sample of tick 0 is not this tick's
+    sync.note("imu", T1 - 2 * MS)  # stamped 2 ms before the tick (a sensor with its own clock)
+    assert sync.ready() == T1

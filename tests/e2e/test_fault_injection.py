@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 import rclpy
+from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.qos import RELIABLE
 from rclpy.context import Context
 from rclpy.node import Node
@@ -27,8 +28,11 @@ from tests.support.missions import IAUV
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
 
 
+THRUSTERS = len(package_defaults("iauv_sim", "iauv")["robot"]["thrusters"]["positions"]) // 3
+
+
 def foreign_thrust(seconds: float) -> int:
-    """Publish full thrust stamped an hour ahead (no tick has that stamp) on the mission's topic."""
+    """Publish valid thrust stamped an hour ahead (no tick has that stamp) on the mission's topic."""
     context = Context()
     rclpy.init(context=context)
     node = Node("intruder", context=context)
@@ -36,7 +40,7 @@ def foreign_thrust(seconds: float) -> int:
     sent = 0
     deadline = time.monotonic() + seconds
     while time.monotonic() < deadline:
-        message = ThrusterCommand(thrust=[200.0] * 8)
+        message = ThrusterCommand(thrust=[50.0] * THRUSTERS)
         message.header.stamp.sec = 3600
         publisher.publish(message)
         sent += 1
@@ -52,8 +56,9 @@ def test_stopped_node_foreign_publisher_and_killed_controller_end_in_a_safe_abor
     pose = ("iauv_perception/pose_estimation ", str(out))
     vehicle = ("iauv_control/vehicle_controller ", str(out))
     try:
-        assert wait_for(lambda: processes_naming(*vehicle) and (out / "logs" / "simulator.log").exists(), 120)
-        time.sleep(6.0)
+        log = out / "logs" / "simulator.log"
+        assert wait_for(lambda: log.exists() and "first tick: stepping" in log.read_text(), 180)
+        time.sleep(4.0)  # some 2 s of sim time: navigating
         for pid in processes_naming(*pose):
             os.kill(pid, signal.SIGSTOP)
         time.sleep(2.0)
@@ -72,7 +77,7 @@ def test_stopped_node_foreign_publisher_and_killed_controller_end_in_a_safe_abor
     assert outcome["phase"] == "ABORTED" and "vehicle_controller exited" in outcome["reason"], outcome
     timing = outcome["timing"]
     assert any("foreign" in key for key in timing["refused"]), timing["refused"]
-    assert timing["publishers"] or "publish on" in (out / "logs" / "simulator.log").read_text()
+    assert "2 nodes publish on thrusters/command_stamped" in (out / "logs" / "simulator.log").read_text()
     assert "thrusters" in timing["safe_state"], timing
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["final_phase"] == "ABORTED" and metrics["timing"]["refused"] == timing["refused"]
@@ -84,7 +89,7 @@ def test_stopped_node_foreign_publisher_and_killed_controller_end_in_a_safe_abor
 
 def test_a_disk_too_small_for_the_bag_is_refused_before_anything_starts(tmp_path: Path) -> None:
     config = tmp_path / "big.yaml"
-    config.write_text("mission: {bag_rate: 1.0e9}\n")  # 1 PB/s of bag
+    config.write_text("mission: {bag_rate: 1000000000.0}\n")  # 1 PB/s of bag
     result = subprocess.run(
         [IAUV, "mission", "--config", str(config), "--out", str(tmp_path / "out")], capture_output=True, text=True
     )

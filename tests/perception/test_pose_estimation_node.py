@@ -43,3 +43,17 @@ def test_an_image_before_the_first_camera_info_waits_for_it() -> None:
         images.publish(image(3))
         assert wait_for(lambda: len(recorder.get("perception/status")) == 3)
         assert recorder.get("perception/status")[2].header.stamp.sec == 3
+
+
+def test_an_image_whose_camera_info_never_comes_is_answered_within_a_second_or_two() -> None:
+    with harness() as h:
+        h.add(PoseEstimation(context=h.context, namespace="iauv"))
+        camera = h.add(Node("camera", context=h.context, namespace="iauv"))
+        images = camera.create_publisher(Image, "camera/image_raw", SENSOR)
+        recorder = h.add(Recorder(h.context, {"perception/status": (PoseEstimateStatus, RELIABLE)}))
+        assert wait_for(lambda: images.get_subscription_count() == 1)
+        assert wait_for(lambda: recorder.count_publishers("/iauv/perception/status") == 1)
+        images.publish(image(5))
+        assert wait_for(lambda: len(recorder.get("perception/status")) == 1, timeout=10.0)
+        status = recorder.get("perception/status")[0]
+        assert (status.header.stamp.sec, status.message) == (5, "no camera_info yet")

@@ -8,3 +8,10 @@
     # newest inputs there are (a late command is a lost command on a free-running simulator). 6 ms of
     # the 10 ms period leave the command 4 ms to reach the simulator before its next step.
     answer_deadline: 0.006
+    # At each tick, wait for one sample stamped within the tick's period (after the previous tick, at or
+    # before this one) of each sensor the node uses at the tick rate: the IMU (navigation) and the
+    # fingertip forces (gripper controller, sequencer). Messages of different topics may arrive in any
+    # order, also those the simulator published before the tick; without this wait, whether a tick's
+    # IMU sample was in before the tick was answered made two lockstep runs with one seed differ.
+    # false for a world whose such sensors are slower than the ticks (a tick would wait for nothing).
+    wait_for_sensors: true

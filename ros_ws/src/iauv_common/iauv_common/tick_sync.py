@@ -71,11 +71,20 @@ class StampedBuffer(Generic[Value]):
 
 
 class TickSynchronizer:
-    def __init__(self, same_tick: Iterable[str] = (), previous_tick: Iterable[str] = (), frames: bool = False) -> None:
+    def __init__(
+        self,
+        same_tick: Iterable[str] = (),
+        previous_tick: Iterable[str] = (),
+        frames: bool = False,
+        tick_period: Iterable[str] = (),
+    ) -> None:
         """Args: the streams required at the tick's own stamp and at the previous tick's; whether
-        announced camera frames must have their perception result before the next tick."""
+        announced camera frames must have their perception result before the next tick; the sensor
+        streams of which one sample stamped within the tick's period (after the previous tick, at or
+        before this one) is required: a sensor at the tick rate whose stamps may lag the tick's."""
         self.same_tick = frozenset(same_tick)
         self.previous_tick = frozenset(previous_tick)
+        self.tick_period = frozenset(tick_period)
         self.frames = frames
         self.reset()
 
@@ -119,6 +128,8 @@ class TickSynchronizer:
         if t is None:
             return ["joint_states"]
         waiting = [s for s in sorted(self.same_tick) if self.arrived.get(s, -1) < t]
+        after = self.previous if self.previous is not None else -1
+        waiting += [s for s in sorted(self.tick_period) if self.arrived.get(s, -1) <= after]
         if self.previous is not None:
             waiting += [s for s in sorted(self.previous_tick) if self.arrived.get(s, -1) < self.previous]
         waiting += [f"perception of the frame at {s * 1e-9:.3f} s" for s in sorted(self.announced) if s < t]

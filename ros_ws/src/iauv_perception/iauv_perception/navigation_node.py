@@ -1,12 +1,15 @@
 """Navigation node: navigation/odom from gps/fix, pressure, imu/data and dvl/twist
 (iauv_perception.navigation_filter), one estimate per tick, stamped with it.
 
-At each tick it takes the IMU samples and the measurements stamped at or before the tick, in stamp
-order (each IMU sample predicts, the measurements up to it are fused, then its orientation), and
-predicts the rest of the way to the tick: the estimate of tick t is exact for our simulator, whose
-samples carry the tick's stamp, and correct for a world whose sensors keep their own clock. A tick
-without an IMU sample still gets an estimate, predicted with the last one, so a dropout never stalls
-the controllers. The sensors' mounting positions come from robot_description.
+At each tick it takes the IMU samples stamped at or before the tick (it waits for the tick's own,
+stamped after the previous tick: stack_node's wait_for_sensors) and the slower sensors' measurements
+(pressure, DVL, GPS) stamped at or before the previous tick, in stamp order (each IMU sample
+predicts, the measurements up to it are fused, then its orientation), and predicts the rest of the
+way to the tick: correct for our simulator, whose samples carry the tick's stamp, and for a world whose
+sensors keep their own clock. A measurement is fused a tick (10 ms) after its stamp because only then
+is it certainly in: messages of different topics arrive in any order. A tick without an IMU sample
+(wait_for_sensors off, or realtime past the answer deadline) still gets an estimate, predicted with
+the last one, so a dropout never stalls the controllers. The sensors' mounting positions come from robot_description.
 
 Beside it, navigation/odom_local (frame `odom`, as REP-105's odom frame) is the same filter without the
 absolute position fixes (GPS, pressure): IMU and DVL dead reckoning, which drifts by millimetres over a
@@ -60,10 +63,12 @@ class Navigation(TickedNode):
             (contract.GPS, "gps", NavSatFix),
         ):
             self.create_subscription(message_type, topic, lambda m, k=kind: self.on_measurement(k, m), SENSOR)
-        self.start_ticking()
+        self.start_ticking(sensors=("imu",))
 
     def on_imu(self, message: Imu) -> None:
-        self.samples = self.samples[-BACKLOG:] + [(stamp_of(message), message)]
+        stamp = stamp_of(message)
+        self.samples = self.samples[-BACKLOG:] + [(stamp, message)]
+        self.note_sensor("imu", stamp)
 
     def on_measurement(self, kind: str, message: object) -> None:
         self.measurements = self.measurements[-BACKLOG:] + [(stamp_of(message), kind, message)]
@@ -124,6 +129,12 @@ class Navigation(TickedNode):
                 self.filter.update_gps(east, north)
 
     def answer(self, tick: Tick) -> None:
+        # The slower sensors' measurements are fused a tick after their stamp: by then every one of
+        # them is in (the tick's own might not be, on another topic than the tick), so that the
+        # estimate of a tick never depends on which message the middleware delivered first.
+        cutoff = self.sync.previous if self.sync.previous is not None else -1
+        if self.filter.time is not None:
+            self.fuse(cutoff)
         samples = sorted((s for s in self.samples if s[0] <= tick.stamp), key=lambda s: s[0])
         self.samples = [s for s in self.samples if s[0] > tick.stamp]
         for stamp, message in samples:
@@ -134,14 +145,14 @@ class Navigation(TickedNode):
             specific_force, rate = vector_of(message.linear_acceleration), vector_of(message.angular_velocity)
             for f in (self.filter, self.local):
                 f.predict(stamp * 1e-9, specific_force, rate)
-            self.fuse(stamp)
+            self.fuse(min(stamp, cutoff))
             self.filter.update_orientation(orientation)
             self.local.update_orientation(orientation)
         if self.filter.time is None:
             return  # no IMU sample yet: nothing to estimate from
         for f in (self.filter, self.local):
             f.predict(tick.time)  # the rest of the way to the tick, with the last sample
-        self.fuse(tick.stamp)
+        self.fuse(cutoff)
         for name, f in (("navigation/odom", self.filter), ("navigation/odom_local", self.local)):
             if f.guard():
                 self.get_logger().error(

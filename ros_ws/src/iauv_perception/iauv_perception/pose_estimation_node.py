@@ -7,7 +7,8 @@ then perception/status, both stamped with the image. The marker layout is the ob
 An image that comes before any camera_info waits for it (the two are separate topics, and which of
 the first image and the first camera_info arrives first is the middleware's choice: estimating that
 image or not made two lockstep runs with one seed differ); it is answered "no camera_info yet" if
-the next image comes first.
+the next image comes first, or a second (wall) passes: a camera_info lost must not hold the lockstep,
+which waits for every frame's perception.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import RELIABLE, SENSOR
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.stack_node import StackNode
+from rclpy.clock import Clock, ClockType
 from sensor_msgs.msg import CameraInfo, Image
 
 from iauv_msgs.msg import PoseEstimateStatus
@@ -43,6 +45,8 @@ class PoseEstimation(StackNode):
         self.pixel_sigma_floor = d.pixel_sigma_floor
         self.intrinsics: np.ndarray | None = None
         self.waiting: Image | None = None  # an image that came before any camera_info
+        self.give_up = self.create_timer(1.0, self.no_camera_info, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.give_up.cancel()
         self.pose_pub = self.create_publisher(PoseWithCovarianceStamped, contract.OBJECT_POSE, RELIABLE)
         self.status_pub = self.create_publisher(PoseEstimateStatus, contract.PERCEPTION_STATUS, RELIABLE)
         self.create_subscription(CameraInfo, contract.CAMERA_INFO, self.on_info, SENSOR)
@@ -52,16 +56,24 @@ class PoseEstimation(StackNode):
     def on_info(self, message: CameraInfo) -> None:
         self.intrinsics = np.asarray(message.k, dtype=float).reshape(3, 3)
         if self.waiting is not None:
+            self.give_up.cancel()
             image, self.waiting = self.waiting, None
             self.estimate(image)
 
     def on_image(self, message: Image) -> None:
         if self.intrinsics is None:
-            if self.waiting is not None:
-                self.status_pub.publish(PoseEstimateStatus(header=self.waiting.header, message="no camera_info yet"))
+            self.no_camera_info()
             self.waiting = message
+            self.give_up.reset()
             return
         self.estimate(message)
+
+    def no_camera_info(self) -> None:
+        """The waiting image, if any, is answered without a pose."""
+        self.give_up.cancel()
+        if self.waiting is not None:
+            image, self.waiting = self.waiting, None
+            self.status_pub.publish(PoseEstimateStatus(header=image.header, message="no camera_info yet"))
 
     def estimate(self, message: Image) -> None:
         status = PoseEstimateStatus(header=message.header)

@@ -478,6 +478,7 @@ class Simulator(LeanNode):
         c = self.config
         if self.tick == 0:
             self.wait_for_start()
+            self.get_logger().info("first tick: stepping")
         wall_start = time.monotonic() - self.tick * c.control_period / c.realtime_factor
         last_tick = None if until is None else round(until * 1e9) // self.period_ns
         while self.context.ok() and not self.stop_requested.is_set():

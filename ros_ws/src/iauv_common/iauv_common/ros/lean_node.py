@@ -3,22 +3,33 @@ executor stays cheap (iauv_common.ros.executor; `scripts/iauv bench executor` me
 
 - No parameter services: parameters are read once at start, validated and frozen
   (iauv_common.validation); a service could change nothing, and its seven services per node would be
-  visited by every wait.
+  visited by every wait. No ~/get_type_description service either (the types are the standard ones
+  and ours, whose definitions every bag carries).
 - One QoS event handler per subscription instead of rclpy's two per publisher and subscription: the
   warning that a publisher offers an incompatible QoS (a reliable reader and a best-effort simulator,
   say), naming the topic. A publisher's incompatibility is reported on the reader's side.
+- Reliable volatile publishers keep RELIABLE_PUBLISHER_DEPTH samples for readers that fall behind
+  (iauv_common.ros.qos says why), whatever depth their profile gives.
 """
 
 from __future__ import annotations
 
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import qos_policy_name_from_kind
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_policy_name_from_kind
+from rclpy.type_description_service import START_TYPE_DESCRIPTION_SERVICE_PARAM
+
+from iauv_common.ros.qos import RELIABLE_PUBLISHER_DEPTH
 
 
 class LeanNode(Node):
     def __init__(self, name: str, **node_options: object) -> None:
-        super().__init__(name, **{"start_parameter_services": False, **node_options})
+        overrides = list(node_options.pop("parameter_overrides", None) or [])
+        if not any(p.name == START_TYPE_DESCRIPTION_SERVICE_PARAM for p in overrides):
+            overrides.append(Parameter(START_TYPE_DESCRIPTION_SERVICE_PARAM, value=False))
+        options = {"start_parameter_services": False, **node_options, "parameter_overrides": overrides}
+        super().__init__(name, **options)
 
     def create_subscription(self, *args: object, event_callbacks: object = None, **kwargs: object) -> object:
         if event_callbacks is None:
@@ -34,4 +45,29 @@ class LeanNode(Node):
     def create_publisher(self, *args: object, event_callbacks: object = None, **kwargs: object) -> object:
         if event_callbacks is None:
             event_callbacks = PublisherEventCallbacks(use_default_callbacks=False)
+        args = list(args)
+        if len(args) > 2:
+            args[2] = deeper(args[2])
+        elif "qos_profile" in kwargs:
+            kwargs["qos_profile"] = deeper(kwargs["qos_profile"])
         return super().create_publisher(*args, event_callbacks=event_callbacks, **kwargs)
+
+
+def deeper(qos: object) -> object:
+    """A reliable volatile KEEP_LAST profile (or a bare depth) with at least RELIABLE_PUBLISHER_DEPTH of history."""
+    if isinstance(qos, int):
+        qos = QoSProfile(depth=qos)
+    if (
+        isinstance(qos, QoSProfile)
+        and qos.reliability == ReliabilityPolicy.RELIABLE
+        and qos.durability == DurabilityPolicy.VOLATILE
+        and qos.history == HistoryPolicy.KEEP_LAST
+        and qos.depth < RELIABLE_PUBLISHER_DEPTH
+    ):
+        return QoSProfile(
+            depth=RELIABLE_PUBLISHER_DEPTH,
+            reliability=qos.reliability,
+            durability=qos.durability,
+            history=qos.history,
+        )
+    return qos

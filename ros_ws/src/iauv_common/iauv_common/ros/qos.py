@@ -14,6 +14,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 SENSOR = qos_profile_sensor_data
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+# What a reliable publisher keeps for a reader that falls behind (the recorder writing a chunk on a
+# busy machine): a reliable KEEP_LAST writer overwrites what a reader has not acknowledged, and with
+# 10 samples a mission's bag lost 24 consecutive ticks of every topic (two missions on 2 cores).
+# History depth is no part of QoS matching, so readers keep theirs (iauv_common.ros.lean_node).
+RELIABLE_PUBLISHER_DEPTH = 1000
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # A latched topic with one sample per publisher (stack/node_ready): a keyless topic has one instance, so
 # the reader's history must hold a sample of every publisher.

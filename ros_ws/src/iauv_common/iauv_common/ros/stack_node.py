@@ -14,6 +14,8 @@ from __future__ import annotations
 
 from typing import Literal
 
+from rclpy.clock import Clock, ClockType
+
 from iauv_common import contract
 from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.lean_node import LeanNode
@@ -28,6 +30,7 @@ class StackNodeConfig(Schema):
     answer_deadline: float = field(
         "realtime: answer with the newest inputs this long after a tick's joint_states", "s", gt=0.0, le=1.0
     )
+    wait_for_sensors: bool = field("wait for the tick's sample of each sensor used at the tick rate")
 
 
 class StackNode(LeanNode):
@@ -39,14 +42,27 @@ class StackNode(LeanNode):
         self._readiness: tuple[bool, str, tuple[str, ...]] | None = None
         self._readiness_pub = self.create_publisher(Readiness, contract.NODE_READY, LATCHED)
         self.create_subscription(SimulatorInfo, contract.SIMULATOR_INFO, self._on_simulator_info, LATCHED)
+        # until ready: matching takes a moment after discovery, and no message says when it is done
+        self._readiness_poll = self.create_timer(
+            0.05, self.update_readiness, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
 
     # -- readiness -------------------------------------------------------------------------------
     def waiting_for(self) -> list[str]:
         """What the node still needs before it can answer (extended by subclasses). simulator/info only
-        while some simulator publishes it (contract v2): a v1 simulator publishes none."""
+        while some simulator publishes it (contract v2): a v1 simulator publishes none. Then a matched
+        publisher on each of its subscriptions to a topic the simulator says it publishes: a sensor is
+        best effort, and a sample published before the match is lost (the first camera_info once was,
+        and the pose estimator waited for it while the lockstep waited for the pose estimator)."""
         if self.simulator is None and self.count_publishers(self.resolve_topic_name(contract.SIMULATOR_INFO)):
             return [contract.SIMULATOR_INFO]
-        return []
+        if self.simulator is None:
+            return []
+        offered = set(self.simulator.published_topics)
+        unmatched = {
+            s.topic_name for s in self.subscriptions if s.topic_name in offered and not s.get_publisher_count()
+        }
+        return [f"a matched publisher of {topic}" for topic in sorted(unmatched)]
 
     @property
     def contract_version(self) -> int:
@@ -68,6 +84,9 @@ class StackNode(LeanNode):
         self._readiness_pub.publish(message)
         if state[0]:
             self.get_logger().info("ready")
+            self._readiness_poll.cancel()
+        else:
+            self._readiness_poll.reset()
 
     # -- the simulator ---------------------------------------------------------------------------
     @property

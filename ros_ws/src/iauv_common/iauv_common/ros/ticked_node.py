@@ -86,7 +86,7 @@ class TickedNode(StackNode):
         sensors, and the perception of every camera frame before a tick. The subclass then creates its
         own sensor subscriptions and calls start_ticking()."""
         super().__init__(name, **node_options)
-        self.needs_robot, self.needs_plan, self.perception = robot, plan, perception
+        self.needs_robot, self.needs_plan, self.perception, self.wrenches = robot, plan, perception, wrenches
         self.wait_for_phase = False
         self.sync = TickSynchronizer()
         self.robot: RobotModel | None = None
@@ -121,16 +121,27 @@ class TickedNode(StackNode):
         self._deadline.cancel()
 
     def start_ticking(
-        self, odometry_topic: str | None = None, phase: bool = False, wait_for_phase: bool = False
+        self,
+        odometry_topic: str | None = None,
+        phase: bool = False,
+        wait_for_phase: bool = False,
+        sensors: tuple[str, ...] = (),
     ) -> None:
         """Subscribe to the tick and to the stack's inputs of each tick: the navigation estimate on
         `odometry_topic` (waited for at the tick's own stamp), the mission phase (waited for at the
-        previous tick's stamp when `wait_for_phase`), and the perception of the camera frames."""
+        previous tick's stamp when `wait_for_phase`), the perception of the camera frames, and one
+        sample within the tick's period of each of `sensors` (note_sensor; with the fingertip forces
+        when the node has them), unless wait_for_sensors is off."""
         self.wait_for_phase = phase and wait_for_phase
+        if self.stack_config.wait_for_sensors:
+            sensors = (*sensors, *(f"wrench {f}" for f in contract.FINGERS if self.wrenches))
+        else:
+            sensors = ()
         self.sync = TickSynchronizer(
             same_tick=["navigation"] if odometry_topic else [],
             previous_tick=["phase"] if self.wait_for_phase else [],
             frames=self.perception,
+            tick_period=sensors,
         )
         self.create_subscription(JointState, contract.JOINT_STATES, self._on_tick, SENSOR)
         if self.perception:
@@ -187,7 +198,14 @@ class TickedNode(StackNode):
         self._try_answer()
 
     def _on_wrench(self, finger: str, message: WrenchStamped) -> None:
-        self.forces[finger].add(stamp_of(message), vector_of(message.wrench.force))
+        stamp = stamp_of(message)
+        self.forces[finger].add(stamp, vector_of(message.wrench.force))
+        self.note_sensor(f"wrench {finger}", stamp)
+
+    def note_sensor(self, name: str, stamp: int) -> None:
+        """A sample of sensor `name` stamped `stamp` [ns] arrived (start_ticking's `sensors`)."""
+        self.sync.note(name, stamp)
+        self._try_answer()
 
     def _on_camera(self, message: CameraInfo) -> None:
         self.sync.announce(stamp_of(message))
