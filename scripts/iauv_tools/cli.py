@@ -239,6 +239,24 @@ def add_campaign_report(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("directory", help="a campaign output folder")
 
 
+def add_conformance(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "conformance",
+        help="check a running simulator against the contract",
+        description="Play the stack against a simulator already running in this ROS domain and check it "
+        "against contract v2 (docs/interfaces.md): topics, types, QoS, frames, rates, stamps, ticks, the "
+        "handshake, the lockstep protocol, bad-command rejection, /tf. Prints one line per item with its "
+        "measured figure; exit status 1 if any fails.",
+    )
+    parser.add_argument("--namespace", default="/iauv", help="the simulator's namespace (default /iauv)")
+    parser.add_argument("--stepping", choices=("lockstep", "realtime"), help="the stepping it must say it does")
+    parser.add_argument("--duration", type=positive_float, default=5.0, help="wall seconds of ticks (default 5)")
+    parser.add_argument("--wait", type=positive_float, default=60.0, help="for the simulator (default 60 s)")
+    parser.add_argument(
+        "--rate", action="append", default=[], metavar="TOPIC=HZ", help="a sensor rate other than the paper's"
+    )
+
+
 def add_docs(sub: argparse._SubParsersAction) -> None:
     sub.add_parser(
         "docs",
@@ -264,6 +282,7 @@ def build_parser() -> argparse.ArgumentParser:
         add_campaign,
         add_campaign_report,
         add_live,
+        add_conformance,
         add_docs,
     ):
         add(sub)

@@ -22,6 +22,7 @@ MODULE_COMMANDS = {
     "campaign": "iauv_tools.campaign",
     "campaign-report": "iauv_tools.campaign.report",
     "live": "iauv_tools.live",
+    "conformance": "iauv_tools.conformance",
 }
 
 

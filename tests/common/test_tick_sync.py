@@ -117,3 +117,17 @@ def test_a_tick_waits_for_a_sensor_sample_stamped_within_its_period_even_if_it_l
     assert sync.missing() == ["imu"]  # the sample of tick 0 is not this tick's
     sync.note("imu", T1 - 2 * MS)  # stamped 2 ms before the tick (a sensor with its own clock)
     assert sync.ready() == T1
+
+
+def test_a_frame_whose_image_the_pose_estimator_never_got_is_not_waited_for_once_a_newer_one_is_done() -> None:
+    """Issue 17's SIGSTOP of the pose estimator: the images of a stopped reader are lost; the lockstep
+    must not wait for their results for ever."""
+    sync = TickSynchronizer(frames=True)
+    sync.start_tick(T0)
+    sync.announce(T0)
+    sync.answer(T0)
+    sync.announce(T1)
+    sync.start_tick(T2)
+    assert sync.missing() == ["perception of the frame at 0.000 s", "perception of the frame at 0.010 s"]
+    sync.frame_done(T1)  # frame 0's image never reached the pose estimator
+    assert sync.ready() == T2

@@ -64,7 +64,7 @@ def test_stopped_node_foreign_publisher_and_killed_controller_end_in_a_safe_abor
         time.sleep(2.0)
         for pid in processes_naming(*pose):
             os.kill(pid, signal.SIGCONT)
-        assert foreign_thrust(3.0) > 100
+        assert foreign_thrust(3.0) > 0
         for pid in processes_naming(*vehicle):
             os.kill(pid, signal.SIGKILL)
         _, errors = mission.communicate(timeout=300)

@@ -10,11 +10,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from geometry_msgs.msg import WrenchStamped
 from iauv_common import contract
 from iauv_common.contract import Phase
 from iauv_common.parameter_files import merge
 from iauv_common.ros.conversions import odometry
-from iauv_common.ros.qos import LATCHED, RELIABLE
+from iauv_common.ros.qos import LATCHED, RELIABLE, SENSOR
 from iauv_mission.sequencer_node import Sequencer
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
@@ -34,8 +35,9 @@ TICK = 10_000_000
 
 
 class World(Node):
-    """robot_description, and on request one tick: joint_states with the arm at rest, and the
-    navigation's estimate of it (the vehicle at the origin); readiness on behalf of participants."""
+    """robot_description, and on request one tick: the fingertip forces (zero), joint_states with the
+    arm at rest, and the navigation's estimate of it (the vehicle at the origin); readiness on behalf of
+    participants."""
 
     def __init__(self, **options: object) -> None:
         super().__init__("test_world", **options)
@@ -44,6 +46,7 @@ class World(Node):
         self.joints = self.create_publisher(JointState, contract.JOINT_STATES, RELIABLE)
         self.odometry = self.create_publisher(Odometry, contract.NAVIGATION_ODOM_LOCAL, RELIABLE)
         self.abort = self.create_publisher(String, contract.MISSION_ABORT, RELIABLE)
+        self.wrenches = [self.create_publisher(WrenchStamped, t, SENSOR) for t in contract.WRENCH_TOPICS]
         self.ready = {name: self.create_publisher(Readiness, contract.NODE_READY, LATCHED) for name in PARTICIPANTS}
         rest = configuration.control().arm.rest + [0.9, -0.9] * 3
         self.positions = [float(v) for v in rest]
@@ -56,6 +59,11 @@ class World(Node):
         message.velocity = [0.0] * len(self.positions)
         message.effort = [0.0] * len(self.positions)
         message.header.stamp.sec, message.header.stamp.nanosec = divmod(stamp, 1_000_000_000)
+        for publisher, finger in zip(self.wrenches, contract.FINGERS, strict=True):
+            wrench = WrenchStamped()
+            wrench.header.stamp = message.header.stamp
+            wrench.header.frame_id = contract.fingertip_frame(finger)
+            publisher.publish(wrench)
         self.odometry.publish(
             odometry(
                 stamp,

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from iauv_common.contract import ACTUATED_JOINTS
+from iauv_common.contract import ACTUATED_JOINTS, thruster_frame
 
 from iauv_sim.config import Robot
 from iauv_sim.description.urdf_builder import build_robot_description, dh_transform
@@ -154,3 +154,19 @@ def test_d7_is_a_parameter_and_stale_coefficients_are_refused(robot: Robot) -> N
     assert local[0] == pytest.approx(0.6)
     with pytest.raises(ValueError, match="tube.added_mass"):
         check_hydrodynamic_coefficients(shorter)
+
+
+def test_each_thruster_has_a_frame_at_its_position_with_x_along_its_thrust(
+    robot: Robot, pinocchio_model: pin.Model
+) -> None:
+    """The URDF's thruster_N frames, in the order of the thrust commands (docs/interfaces.md)."""
+    data = pinocchio_model.createData()
+    pin.framesForwardKinematics(pinocchio_model, data, pin.neutral(pinocchio_model))
+    count = len(robot.thrusters.positions) // 3
+    for k in range(count):
+        placement = data.oMf[pinocchio_model.getFrameId(thruster_frame(k))]
+        np.testing.assert_allclose(placement.translation, robot.thrusters.positions[3 * k : 3 * k + 3], atol=1e-12)
+        direction = np.asarray(robot.thrusters.directions[3 * k : 3 * k + 3])
+        np.testing.assert_allclose(placement.rotation[:, 0], direction / np.linalg.norm(direction), atol=1e-12)
+        assert abs(np.linalg.det(placement.rotation) - 1.0) < 1e-12
+    assert not pinocchio_model.existFrame(thruster_frame(count))

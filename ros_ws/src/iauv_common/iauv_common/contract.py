@@ -54,6 +54,11 @@ def distal_frame(finger: str) -> str:
     return f"{finger}_distal"
 
 
+def thruster_frame(index: int) -> str:
+    """The frame of thruster `index` (0-based, the order of the thrust commands): thruster_1, ..."""
+    return f"thruster_{index + 1}"
+
+
 FINGERTIP_FRAMES: tuple[str, ...] = tuple(fingertip_frame(f) for f in FINGERS)
 DISTAL_FRAMES: tuple[str, ...] = tuple(distal_frame(f) for f in FINGERS)
 SENSOR_FRAMES: tuple[str, ...] = (IMU_FRAME, DVL_FRAME, PRESSURE_FRAME, GPS_FRAME)

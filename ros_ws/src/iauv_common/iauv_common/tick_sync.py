@@ -116,8 +116,10 @@ class TickSynchronizer:
             self.announced.add(stamp)
 
     def frame_done(self, stamp: int) -> None:
-        """The perception result of the frame stamped `stamp` is in."""
-        self.announced.discard(stamp)
+        """The perception result of the frame stamped `stamp` is in. Frames announced before it whose
+        result has not come never will: the pose estimator answers frames in order, so it never got
+        their images (lost while it was stopped or behind); they are waited for no longer."""
+        self.announced = {s for s in self.announced if s > stamp}
         self.done.add(stamp)
         if len(self.done) > 64:  # only recent frames can still be announced late
             self.done = set(sorted(self.done)[-32:])

@@ -35,6 +35,7 @@ from iauv_common.tick_sync import StampedBuffer, TickSynchronizer
 from iauv_msgs.msg import GraspPlan, MissionPhase, PoseEstimateStatus
 
 HORIZON_NS = 2_000_000_000  # inputs older than this behind the newest tick are forgotten
+SENSOR_NOTES = 8  # sensor stamps kept per sensor for a restart
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,7 @@ class TickedNode(StackNode):
         self.answered_ticks = 0
         self.late_answers = 0  # realtime: answered at the deadline with older inputs
         self.skipped_ticks = 0  # a newer tick came before this one could be answered
+        self._sensor_notes: dict[str, list[int]] = {}  # the latest stamps of each sensor (a restart keeps some)
         # The executor handles the messages of one wait in the order of the subscriptions: latched data
         # and the simulator's sensors first, then the tick, then what the stack computes from the tick,
         # so that a tick's sensors are always in before the tick is answered.
@@ -205,6 +207,9 @@ class TickedNode(StackNode):
     def note_sensor(self, name: str, stamp: int) -> None:
         """A sample of sensor `name` stamped `stamp` [ns] arrived (start_ticking's `sensors`)."""
         self.sync.note(name, stamp)
+        recent = self._sensor_notes.setdefault(name, [])
+        recent.append(stamp)
+        del recent[:-SENSOR_NOTES]
         self._try_answer()
 
     def _on_camera(self, message: CameraInfo) -> None:
@@ -329,6 +334,14 @@ class TickedNode(StackNode):
         for stream, buffer in (("navigation", self.odometry), ("phase", self.phases)):
             for stamp in buffer.stamps():
                 self.sync.note(stream, stamp)
+        # the new session's sensor samples that came before its first tick
+        self._sensor_notes = {
+            name: [s for s in stamps if keep_through is not None and s <= keep_through]
+            for name, stamps in self._sensor_notes.items()
+        }
+        for name, stamps in self._sensor_notes.items():
+            for stamp in stamps:
+                self.sync.note(name, stamp)
         self._deadline.cancel()
 
 

@@ -81,6 +81,15 @@ class RobotDescription:
     fingertip_radius: float = 0.0
 
 
+def axis_x_along(direction: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A rotation whose x axis is the unit vector along `direction` (y and z completing it)."""
+    x = direction / np.linalg.norm(direction)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    y = np.cross(helper, x)
+    y /= np.linalg.norm(y)
+    return np.column_stack([x, y, np.cross(x, y)])
+
+
 def _axis_x_to_z() -> NDArray[np.float64]:
     """Rotation whose x axis is the link's z axis (hydrodynamic frame of a cylinder along a link's z)."""
     return rotation_y(-0.5 * math.pi)
@@ -226,6 +235,15 @@ def build_robot_description(robot: Robot, manipulator: bool = True) -> RobotDesc
     }
     for frame, position in mounts.items():
         writer.fixed(frame, contract.BASE_LINK, homogeneous(np.eye(3), position))
+    # One frame per thruster, in the order of the thrust commands, x along its thrust direction.
+    thrusters = robot.thrusters
+    for k in range(len(thrusters.positions) // 3):
+        direction = np.asarray(thrusters.directions[3 * k : 3 * k + 3], dtype=float)
+        writer.fixed(
+            contract.thruster_frame(k),
+            contract.BASE_LINK,
+            homogeneous(axis_x_along(direction), thrusters.positions[3 * k : 3 * k + 3]),
+        )
 
     if not manipulator:
         return RobotDescription(urdf=writer.text(), hydro_bodies=bodies, fingertip_radius=0.0)

@@ -1,0 +1,109 @@
+"""The whole mission, lockstep, 0.25 m/s, ideal sensors, recording on: sim time / wall time and the CPU
+each process spends per tick (utime + stime from /proc, sampled while it runs, over the ticks of the
+run); then the same mission served live (`--live`) with an independent protocol client connected
+(tests/support/foxglove_client, run with node), to show what the live view costs.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+from iauv_tools.environment import REPO
+
+IAUV = str(REPO / "scripts" / "iauv")
+CLIENT = REPO / "tests" / "support" / "foxglove_client"
+TICKS = os.sysconf("SC_CLK_TCK")
+NAMES = {"simulator": "simulator", "container": "stack", "recorder": "recorder", "live": "live", "mission": "mission"}
+
+
+def descendants(root: int) -> list[int]:
+    children: dict[int, list[int]] = defaultdict(list)
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                parent = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            children[parent].append(int(entry.name))
+    found, stack = [], [root]
+    while stack:
+        pid = stack.pop()
+        found.append(pid)
+        stack += children.get(pid, [])
+    return found
+
+
+def cpu_seconds(pid: int) -> tuple[str, float] | None:
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        command = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+    except OSError:
+        return None
+    fields = stat.rsplit(")", 1)[1].split()
+    name = next((label for key, label in NAMES.items() if key in command), "other")
+    return name, (int(fields[11]) + int(fields[12])) / TICKS
+
+
+def run_mission(out: Path, live: int | None) -> dict[str, float]:
+    command = [IAUV, "mission", "--speed", "0.25", "--sensors", "ideal", "--out", str(out), "--quiet"]
+    if live is not None:
+        command += ["--live", str(live)]
+    started = time.monotonic()
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cpu: dict[int, tuple[str, float]] = {}
+    while process.poll() is None:
+        for pid in descendants(process.pid):
+            sample = cpu_seconds(pid)
+            if sample is not None:
+                cpu[pid] = sample
+        time.sleep(0.5)
+    wall = time.monotonic() - started
+    outcome = json.loads((out / "mission.json").read_text())
+    ticks = max(1, outcome["timing"]["ticks"])
+    per_process: dict[str, float] = defaultdict(float)
+    for name, seconds in cpu.values():
+        per_process[name] += seconds
+    figures = {
+        "sim time / wall time (whole run, start-up included)": outcome["sim_time"] / wall,
+        "sim time / wall time (the simulator's, stepping only)": outcome["timing"]["real_time_factor"],
+        "CPU per tick, all processes [ms]": 1e3 * sum(per_process.values()) / ticks,
+    }
+    for name in ("stack", "simulator", "recorder", "live", "mission"):
+        if name in per_process:
+            figures[f"CPU per tick, {name} [ms]"] = 1e3 * per_process[name] / ticks
+    figures["completed"] = float(outcome["phase"] == "COMPLETED")
+    return figures
+
+
+def run() -> dict[str, float]:
+    figures: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        base = Path(folder)
+        for name, value in run_mission(base / "plain", None).items():
+            figures[f"lockstep: {name}"] = value
+        if shutil.which("node") and shutil.which("npm"):
+            client = base / "client"
+            shutil.copytree(CLIENT, client)
+            subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=client, check=True, capture_output=True)
+            port = 8765 + os.getpid() % 1000
+            topics = ["/iauv/joint_states", "/tf", "/iauv/camera/image_raw", "/iauv/ground_truth/odom"]
+            viewer = subprocess.Popen(
+                ["node", "client.mjs", f"ws://127.0.0.1:{port}", "900", *topics],
+                cwd=client,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+            try:
+                for name, value in run_mission(base / "live", port).items():
+                    figures[f"lockstep --live, a client connected: {name}"] = value
+            finally:
+                viewer.kill()
+                viewer.wait()
+    return figures

@@ -1,0 +1,194 @@
+"""The items of the conformance report, judged from what the probe observed (docs/interfaces.md,
+contract v2). Pure: no rclpy.
+
+Each item says what was measured and what the contract expects; the report passes when every item
+does. Rates are measured in sim time, over the stamps received.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from iauv_common import contract
+
+# The contract's sensor topics: message type, frame and nominal rate [Hz] (docs/interfaces.md, the
+# paper's sensors); --rate TOPIC=HZ changes a rate for a simulator configured otherwise.
+SENSORS: dict[str, tuple[str, str, float]] = {
+    contract.GPS: ("sensor_msgs/msg/NavSatFix", contract.GPS_FRAME, 10.0),
+    contract.PRESSURE: ("sensor_msgs/msg/FluidPressure", contract.PRESSURE_FRAME, 10.0),
+    contract.IMU: ("sensor_msgs/msg/Imu", contract.IMU_FRAME, 100.0),
+    contract.DVL: ("geometry_msgs/msg/TwistWithCovarianceStamped", contract.DVL_FRAME, 10.0),
+    contract.IMAGE: ("sensor_msgs/msg/Image", contract.CAMERA_OPTICAL, 10.0),
+    contract.CAMERA_INFO: ("sensor_msgs/msg/CameraInfo", contract.CAMERA_OPTICAL, 10.0),
+    **{
+        contract.wrench_topic(f): ("geometry_msgs/msg/WrenchStamped", contract.fingertip_frame(f), 100.0)
+        for f in contract.FINGERS
+    },
+}
+RATE_TOLERANCE = 0.1  # relative
+
+
+@dataclass(frozen=True)
+class Item:
+    name: str
+    passed: bool | None  # None: not checked
+    measured: str
+    expected: str
+
+    def line(self) -> str:
+        verdict = {True: "PASS", False: "FAIL", None: "SKIP"}[self.passed]
+        return f"{verdict}  {self.name:<42} {self.measured}  (expected: {self.expected})"
+
+
+@dataclass
+class Observations:
+    """What the probe saw: per topic the (stamp [ns], frame_id) of each message and its type."""
+
+    types: dict[str, str] = field(default_factory=dict)
+    samples: dict[str, list[tuple[int, str]]] = field(default_factory=dict)
+    reliable: dict[str, bool] = field(default_factory=dict)  # every publisher of the topic reliable
+    latched: dict[str, bool] = field(default_factory=dict)  # some publisher transient local
+    info: dict | None = None  # simulator/info as a mapping
+    description_ok: str | None = "not received"  # None: parsed; else why not
+    ticks: list[int] = field(default_factory=list)
+    clock: list[int] = field(default_factory=list)
+    delayed_tick: int | None = None  # lockstep: the tick the probe answered late
+    answered: int = 0
+    rejected_before: int = 0  # the simulator's count of rejected commands before the bad one
+    rejected_after: int | None = None
+    bad_command_sent: bool = False
+    state_finite: bool = True
+    tf_children: set[str] = field(default_factory=set)
+    ahead: dict[str, int] = field(default_factory=dict)  # per topic: the most a stamp led /clock at arrival [ns]
+    wall_seconds: float = 0.0
+
+
+def rate_of(stamps: list[int]) -> float:
+    unique = sorted(set(stamps))
+    if len(unique) < 2:
+        return 0.0
+    return (len(unique) - 1) / ((unique[-1] - unique[0]) * 1e-9)
+
+
+def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> list[Item]:
+    items: list[Item] = []
+    info = o.info
+    if info is None:
+        items.append(Item("simulator/info", False, "not published", "latched, contract version >= 2"))
+    else:
+        version = info["contract_version"]
+        items.append(Item("simulator/info: version", version >= 2, f"v{version} ({info['name']})", "v2 or later"))
+        if stepping is not None:
+            items.append(Item("simulator/info: stepping", info["stepping"] == stepping, info["stepping"], stepping))
+        items.append(
+            Item("simulator/info: latched", o.latched.get(contract.SIMULATOR_INFO, False), "", "transient local")
+        )
+    items.append(
+        Item(
+            "robot_description",
+            o.description_ok is None,
+            "a URDF with the contract's joints and frames" if o.description_ok is None else o.description_ok,
+            "latched URDF with every contract joint and frame",
+        )
+    )
+    items.append(
+        Item("robot_description: latched", o.latched.get(contract.ROBOT_DESCRIPTION, False), "", "transient local")
+    )
+    for topic, (kind, frame, nominal) in SENSORS.items():
+        samples = o.samples.get(topic, [])
+        got = o.types.get(topic)
+        items.append(Item(f"{topic}: type", got == kind, got or "not published", kind))
+        frames = sorted({f for _, f in samples})
+        items.append(Item(f"{topic}: frame", frames == [frame], ", ".join(frames) or "no message", frame))
+        expected = rates.get(topic, nominal)
+        rate = rate_of([s for s, _ in samples])
+        ok = abs(rate - expected) <= RATE_TOLERANCE * expected
+        items.append(Item(f"{topic}: rate", ok, f"{rate:.1f} Hz", f"{expected:g} Hz ± {RATE_TOLERANCE:.0%}"))
+        if samples:
+            period = (info or {}).get("control_period_ns", 0)
+            lead = o.ahead.get(topic, 0)
+            items.append(
+                Item(
+                    f"{topic}: stamps not ahead of sim time",
+                    lead <= period,
+                    f"at most {lead * 1e-6:g} ms ahead of /clock",
+                    f"<= one tick ({period * 1e-6:g} ms: topics arrive in any order)",
+                )
+            )
+    items.append(Item("joint_states: reliable", o.reliable.get(contract.JOINT_STATES, False), "", "reliable"))
+    items += tick_items(o)
+    items.append(
+        Item(
+            "/clock",
+            bool(o.clock) and set(o.ticks) <= set(o.clock),
+            f"{len(set(o.ticks) - set(o.clock))} ticks without their /clock" if o.clock else "not published",
+            "the sim time of every tick",
+        )
+    )
+    lockstep = (stepping or (info or {}).get("stepping")) == "lockstep"
+    if lockstep:
+        period = (info or {}).get("control_period_ns", 0)
+        later = [t for t in o.ticks if o.delayed_tick is not None and t > o.delayed_tick]
+        following = later[0] - o.delayed_tick if later else None
+        items.append(
+            Item(
+                "lockstep: waits for a late answer",
+                following == period,
+                "no delayed tick" if following is None else f"next tick {following * 1e-6:g} ms of sim time later",
+                f"{period * 1e-6:g} ms: the simulator waited for the answer",
+            )
+        )
+    else:
+        factor = (info or {}).get("realtime_factor", 1.0)
+        span = (o.ticks[-1] - o.ticks[0]) * 1e-9 if len(o.ticks) > 1 else 0.0
+        measured = span / o.wall_seconds if o.wall_seconds else 0.0
+        items.append(
+            Item(
+                "realtime: sim time / wall time",
+                abs(measured - factor) <= 0.2 * factor,
+                f"{measured:.2f}",
+                f"{factor:g} ± 20%",
+            )
+        )
+    if o.bad_command_sent:
+        rejected = o.rejected_after is not None and o.rejected_after > o.rejected_before
+        state = "finite" if o.state_finite else "NOT finite"
+        items.append(
+            Item(
+                "a non-finite thrust command is rejected",
+                rejected and o.state_finite,
+                f"rejected {o.rejected_before} -> {o.rejected_after}, state {state}",
+                "counted on diagnostics, the state finite",
+            )
+        )
+    else:
+        items.append(
+            Item("a non-finite thrust command is rejected", False, "no tick to send it at", "counted on diagnostics")
+        )
+    wanted = {contract.GROUND_TRUTH_BASE, contract.OBJECT}
+    items.append(
+        Item(
+            "/tf",
+            wanted <= o.tf_children,
+            ", ".join(sorted(wanted & o.tf_children)) or "none",
+            ", ".join(sorted(wanted)),
+        )
+    )
+    items.append(Item("a sim-time restart is followed", None, "not checked", "needs the simulator restarted mid-run"))
+    return items
+
+
+def tick_items(o: Observations) -> list[Item]:
+    if not o.ticks:
+        return [Item("joint_states: ticks", False, "no tick", "one per control period")]
+    period = (o.info or {}).get("control_period_ns") or 0
+    ticks = o.ticks
+    increasing = all(b > a for a, b in zip(ticks, ticks[1:], strict=False))
+    on_grid = period > 0 and all(t % period == 0 for t in ticks)
+    gaps = sum(1 for a, b in zip(ticks, ticks[1:], strict=False) if period and b - a != period)
+    return [
+        Item("joint_states: ticks increase", increasing, f"{len(ticks)} ticks", "strictly increasing"),
+        Item("joint_states: on the tick grid", on_grid, f"period {period} ns", "k * control_period_ns"),
+        Item("joint_states: no tick missing", gaps == 0, f"{gaps} gaps", "0"),
+        Item("answered", o.answered > 0, f"{o.answered} ticks answered by the probe", "> 0"),
+    ]

@@ -1,0 +1,78 @@
+"""`scripts/iauv conformance` (iauv_tools.conformance, issue 14): it passes against our simulator in
+both stepping modes, and fails, naming the item, against deliberately broken variants (a wrong rate,
+a wrong frame, a tick without joint_states, a non-finite command accepted)."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+
+import pytest
+
+from iauv_tools.conformance.checks import Item, Observations, judge
+from iauv_tools.environment import REPO
+
+pytestmark = [pytest.mark.process, pytest.mark.e2e]
+IAUV = str(REPO / "scripts" / "iauv")
+NAMESPACE = ["--ros-args", "-r", "__ns:=/iauv"]
+
+
+def conformance(simulator: list[str], *options: str) -> subprocess.CompletedProcess[str]:
+    """Start `simulator`, run the kit against it, stop it."""
+    process = subprocess.Popen(simulator, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        return subprocess.run(
+            [IAUV, "conformance", "--duration", "4", *options], capture_output=True, text=True, timeout=300
+        )
+    finally:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(30)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
+def ours(*parameters: str) -> list[str]:
+    return [IAUV, "run", "iauv_sim", "simulator", *NAMESPACE, *(a for p in parameters for a in ("-p", p))]
+
+
+def broken(variant: str) -> list[str]:
+    return [sys.executable, "-m", "tests.support.broken_simulator", variant, *NAMESPACE]
+
+
+@pytest.mark.parametrize("stepping", ["lockstep", "realtime"])
+def test_our_simulator_passes_in_both_stepping_modes(stepping: str) -> None:
+    result = conformance(ours(f"stepping:={stepping}"), "--stepping", stepping)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "FAIL" not in result.stdout and "items pass" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("simulator", "item"),
+    [
+        (ours("sensors.imu.rate:=50.0"), "imu/data: rate"),
+        (broken("wrong_frame"), "imu/data: frame"),
+        (broken("missing_tick"), "joint_states: no tick missing"),
+        (broken("nan_accepted"), "a non-finite thrust command is rejected"),
+    ],
+    ids=["wrong_rate", "wrong_frame", "missing_tick", "nan_accepted"],
+)
+def test_a_broken_simulator_fails_and_the_report_names_the_item(simulator: list[str], item: str) -> None:
+    result = conformance(simulator, "--stepping", "lockstep")
+    assert result.returncode == 1, result.stdout + result.stderr
+    failed = [line for line in result.stdout.splitlines() if line.startswith("FAIL")]
+    assert any(item in line for line in failed), result.stdout
+
+
+def test_no_simulator_is_one_line_and_status_2() -> None:
+    result = subprocess.run([IAUV, "conformance", "--wait", "2"], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "no simulator ready within 2 s" in result.stderr
+
+
+def test_the_judgement_of_a_silent_world_fails_every_item_it_can_check() -> None:
+    items = judge(Observations(), "lockstep", {})
+    assert all(isinstance(i, Item) for i in items)
+    assert [i.name for i in items if i.passed is True] == []
+    assert next(i for i in items if i.name == "simulator/info").measured == "not published"
