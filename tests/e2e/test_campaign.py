@@ -62,8 +62,8 @@ def test_a_local_campaign_table_agrees_with_its_runs_and_parallel_missions_match
     assert report.count("data:image/png;base64,") >= 2
     alone = missions("ideal", 0.25)["metrics"]  # seed 1, run alone
     seed_one = metrics_of(out, rows[0])
-    assert seed_one["grasp"]["lift_at_end"] == pytest.approx(alone["grasp"]["lift_at_end"], abs=1e-9)
-    assert seed_one["vehicle"]["pose_error"] == pytest.approx(alone["vehicle"]["pose_error"], abs=1e-9)
+    for key in ("phases", "grasp", "vehicle", "arm", "perception"):  # lockstep: the same, bit for bit
+        assert seed_one[key] == alone[key], key
     domains = {json.loads((out / r["folder"] / "mission" / "mission.json").read_text())["domain_id"] for r in rows}
     assert len(domains) == 2
 

@@ -140,3 +140,25 @@ def test_report_redraws_the_metrics_and_figures_from_the_bag(missions: MissionRu
         assert redrawn[key] == original[key], key
     for figure in redrawn["figures"]:
         assert (copy / figure).stat().st_size > 10_000
+
+
+def test_a_closed_console_does_not_stop_the_mission(tmp_path: Path) -> None:
+    """Issue 17: the terminal hangs up (SIGHUP) and the pipe of its output closes; the mission runs to its
+    end (cut short here: TRACKING may last 1.5 s) and writes its results."""
+    config = tmp_path / "short.yaml"
+    config.write_text(
+        "mission: {post_completion_time: 0.5}\nparameters:\n  sequencer: {phases: {timeouts: "
+        "{NAVIGATION: 60.0, TRACKING: 1.5, POSITIONING: 15.0, GRASPING: 10.0, LIFTING: 15.0}}}\n"
+    )
+    out = tmp_path / "out"
+    mission = start_mission(out, "--config", str(config), "--no-report")
+    try:
+        assert wait_for(lambda: (out / "logs" / "simulator.log").exists(), 120)
+        mission.stdout.close()
+        mission.stderr.close()  # the console is gone: every later line goes nowhere
+        mission.send_signal(signal.SIGHUP)
+        assert mission.wait(600) == 1  # ABORTED: the tracking timeout of the cut-short mission
+    finally:
+        kill_leftovers(out)
+    outcome = json.loads((out / "mission.json").read_text())
+    assert outcome["phase"] == "ABORTED" and "tracking timed out" in outcome["reason"], outcome

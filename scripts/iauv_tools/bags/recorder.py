@@ -18,7 +18,6 @@ from __future__ import annotations
 import errno
 import importlib
 import re
-import signal
 import sys
 import time
 from datetime import datetime
@@ -30,8 +29,8 @@ from iauv_common.message_definitions import known
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER
+from iauv_common.ros.spinning import spin_until_signalled
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from iauv_msgs.msg import Readiness, SimulatorInfo
@@ -238,19 +237,11 @@ def main(argv: list[str]) -> int:
     recorder.set_parameters([rclpy.parameter.Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
     executor = LeanExecutor()
     executor.add_node(recorder)
-    stop = {"requested": False}
-
-    def request_stop(*_: object) -> None:
-        stop["requested"] = True
-
-    signal.signal(signal.SIGTERM, request_stop)
-    signal.signal(signal.SIGINT, request_stop)
     deadline = time.monotonic() + arguments.duration if arguments.duration else None
     try:
-        while not stop["requested"] and not recorder.disk_full and (deadline is None or time.monotonic() < deadline):
-            executor.spin_once(timeout_sec=0.1)
-    except ExternalShutdownException:
-        pass
+        spin_until_signalled(
+            executor, lambda: not recorder.disk_full and (deadline is None or time.monotonic() < deadline)
+        )
     finally:
         recorder.close()
         total = sum(recorder.counts.values())

@@ -383,6 +383,9 @@ def main(argv: list[str]) -> int:
     # with SIGINT ignored (as a background job of a non-interactive shell is), which Python would keep.
     signal.signal(signal.SIGTERM, interrupt)
     signal.signal(signal.SIGINT, interrupt)
+    # A terminal that closes (SIGHUP) only silences the console (iauv_tools.launch.console): the
+    # mission runs to its end and writes its results.
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
     try:
         return run(arguments, console)
     except ConfigurationError as error:

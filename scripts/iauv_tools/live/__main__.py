@@ -6,13 +6,12 @@ bound. SIGINT and SIGTERM stop the server.
 
 from __future__ import annotations
 
-import signal
 import sys
 
 import foxglove
 import rclpy
 from iauv_common.ros.executor import LeanExecutor
-from rclpy.executors import ExternalShutdownException
+from iauv_common.ros.spinning import spin_until_signalled
 from rclpy.parameter import Parameter
 
 from iauv_tools.cli import build_parser
@@ -35,18 +34,8 @@ def main(argv: list[str]) -> int:
     bridge.set_parameters([Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
     executor = LeanExecutor()
     executor.add_node(bridge)
-    stop = {"requested": False}
-
-    def request_stop(*_: object) -> None:
-        stop["requested"] = True
-
-    signal.signal(signal.SIGTERM, request_stop)
-    signal.signal(signal.SIGINT, request_stop)
     try:
-        while not stop["requested"]:
-            executor.spin_once(timeout_sec=0.1)
-    except ExternalShutdownException:
-        pass
+        spin_until_signalled(executor)
     finally:
         print(f"[live] forwarded {bridge.forwarded} messages on {len(bridge.channels)} topics", flush=True)
         executor.shutdown()

@@ -434,6 +434,25 @@ class Simulator(LeanNode):
                 f"no node publishes {contract.STACK_READY}: a contract v1 stack, started after {c.startup_settle} s"
             )
 
+    def wait_for_matching(self, timeout: float = 5.0) -> None:
+        """Before tick 0: until each publisher has matched every subscriber the graph shows for its
+        topic. A reader matches a writer a little before the writer matches the reader, and a best-effort
+        sample sent in between is lost: the stack's first fingertip forces once were, and tick 0 waited
+        a second for them."""
+        deadline = time.monotonic() + timeout
+        while self.context.ok() and not self.stop_requested.is_set():
+            behind = [
+                p.topic_name
+                for p in self.publishers
+                if p.get_subscription_count() < self.count_subscribers(p.topic_name)
+            ]
+            if not behind:
+                return
+            if time.monotonic() > deadline:
+                self.get_logger().warning(f"starting with readers not matched yet on {', '.join(sorted(behind))}")
+                return
+            time.sleep(0.01)
+
     def apply(self, now: int, commands: dict[str, np.ndarray | None]) -> None:
         """The tick's commands, or the safe state of an actuator that has none."""
         model, safe = self.model, self.config.safe_state
@@ -478,6 +497,7 @@ class Simulator(LeanNode):
         c = self.config
         if self.tick == 0:
             self.wait_for_start()
+            self.wait_for_matching()
             self.get_logger().info("first tick: stepping")
         wall_start = time.monotonic() - self.tick * c.control_period / c.realtime_factor
         last_tick = None if until is None else round(until * 1e9) // self.period_ns

@@ -4,6 +4,7 @@ configuration error."""
 from __future__ import annotations
 
 import contextlib
+import signal
 import sys
 import threading
 from collections.abc import Callable
@@ -55,3 +56,14 @@ def spin_in_background(node: Node) -> tuple[LeanExecutor, threading.Thread]:
     thread = threading.Thread(target=spin, daemon=True)
     thread.start()
     return executor, thread
+
+
+def spin_until_signalled(executor: LeanExecutor, keep_going: Callable[[], bool] = lambda: True) -> None:
+    """Spin until SIGINT or SIGTERM, or until `keep_going()` is false (a tool's main loop: the
+    signals only end the loop, so the caller's clean-up runs in its own frame)."""
+    stop = threading.Event()
+    for number in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(number, lambda *_: stop.set())
+    with contextlib.suppress(ExternalShutdownException):
+        while not stop.is_set() and keep_going():
+            executor.spin_once(timeout_sec=0.1)
