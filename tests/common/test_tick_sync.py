@@ -131,3 +131,12 @@ def test_a_frame_whose_image_the_pose_estimator_never_got_is_not_waited_for_once
     assert sync.missing() == ["perception of the frame at 0.000 s", "perception of the frame at 0.010 s"]
     sync.frame_done(T1)  # frame 0's image never reached the pose estimator
     assert sync.ready() == T2
+
+
+def test_the_nearest_value_to_a_stamp_between_ticks_is_found_within_a_bound() -> None:
+    buffer: StampedBuffer[str] = StampedBuffer()
+    buffer.add(T0, "tick 0")
+    buffer.add(T1, "tick 1")
+    assert buffer.nearest(T1 - 4 * MS, within=20 * MS) == (T1, "tick 1")  # a frame stamped 4 ms early
+    assert buffer.nearest(T0 + 5 * MS, within=20 * MS) == (T0, "tick 0")  # halfway: the earlier
+    assert buffer.nearest(T1 + 30 * MS, within=20 * MS) is None

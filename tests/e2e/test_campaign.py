@@ -17,6 +17,7 @@ from typing import Any
 import pytest
 
 from iauv_tools.campaign.results import read_table
+from tests.e2e.test_mission_lifecycle import processes_naming
 from tests.support.missions import IAUV, MissionRunner
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
@@ -105,6 +106,7 @@ def test_a_campaign_on_a_scheduler_survives_a_killed_worker(tmp_path: Path) -> N
         assert sorted(r["var_seed"] for r in rows) == [3, 4]
         assert all(r["status"] == "ok" for r in rows), [(r["status"], r["reason"]) for r in rows]
         assert all(r["completed"] for r in rows), [r["reason"] for r in rows]
+        assert not processes_naming(str(out)), "a mission's nodes outlived the campaign"
     finally:
         for p in (*workers, scheduler):
             p.kill()

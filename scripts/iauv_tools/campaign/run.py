@@ -10,6 +10,7 @@ user's Ctrl-C: it stops its processes and writes what it has), then killed.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import json
 import os
@@ -61,6 +62,21 @@ def wait_for_previous_attempt(folder: Path, timeout: float = 2 * STOP_GRACE) -> 
     os.killpg(int(pid), signal.SIGKILL)
 
 
+def stop_leftovers(folder: Path) -> None:
+    """SIGKILL every process of this machine whose command line names the run's folder: the nodes of a
+    mission that died before it could stop them (they run in sessions of their own)."""
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            command = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if str(folder) in command:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(int(entry.name), signal.SIGKILL)
+
+
 def _die_with_parent() -> None:
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
@@ -84,6 +100,7 @@ def run_mission(run: dict[str, Any], root: str, keep_bags: str) -> dict[str, Any
         return done
     if folder.exists():  # a run cut short on a worker that died: start it again, once its mission is gone
         wait_for_previous_attempt(folder)
+        stop_leftovers(folder)
         shutil.rmtree(folder)
     folder.mkdir(parents=True)
     write_json_atomically(folder / "run.json", run)

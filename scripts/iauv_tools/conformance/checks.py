@@ -59,7 +59,7 @@ class Observations:
     bad_command_sent: bool = False
     state_finite: bool = True
     tf_children: set[str] = field(default_factory=set)
-    ahead: dict[str, int] = field(default_factory=dict)  # per topic: the most a stamp led /clock at arrival [ns]
+    ahead: dict[str, int] = field(default_factory=dict)  # per topic: its newest stamp after the last /clock [ns]
     wall_seconds: float = 0.0
 
 
@@ -111,8 +111,8 @@ def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> lis
                 Item(
                     f"{topic}: stamps not ahead of sim time",
                     lead <= period,
-                    f"at most {lead * 1e-6:g} ms ahead of /clock",
-                    f"<= one tick ({period * 1e-6:g} ms: topics arrive in any order)",
+                    f"newest {lead * 1e-6:g} ms after the last /clock",
+                    f"<= one tick ({period * 1e-6:g} ms: the last tick's samples may precede its /clock)",
                 )
             )
     items.append(Item("joint_states: reliable", o.reliable.get(contract.JOINT_STATES, False), "", "reliable"))

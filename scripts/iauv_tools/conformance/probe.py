@@ -18,7 +18,7 @@ from iauv_common.robot_model import RobotModel
 from iauv_common.ros.conversions import stamp_of
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, RELIABLE, SENSOR
-from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import String
@@ -36,6 +36,7 @@ TYPES = {
     contract.CAMERA_INFO: CameraInfo,
     **{contract.wrench_topic(f): WrenchStamped for f in contract.FINGERS},
 }
+DEEP = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 BAD_COMMAND_TICK = 50  # the tick whose thrust first comes non-finite
 DELAYED_TICK = 30  # lockstep: the probe answers this tick DELAY late; the next tick must wait for it
 DELAY = 0.3  # [s, wall]
@@ -52,8 +53,9 @@ class Probe(LeanNode):
         for topic, kind in TYPES.items():
             self.observed.samples[topic] = []
             self.create_subscription(kind, topic, lambda m, t=topic: self.on_sensor(t, m), SENSOR)
-        self.create_subscription(JointState, contract.JOINT_STATES, self.on_tick, SENSOR)
-        self.create_subscription(Clock, contract.CLOCK, self.on_clock, RELIABLE)
+        # reliable and deep: on a loaded machine a slow reader must not lose ticks the simulator did publish
+        self.create_subscription(JointState, contract.JOINT_STATES, self.on_tick, DEEP)
+        self.create_subscription(Clock, contract.CLOCK, self.on_clock, DEEP)
         self.create_subscription(SimulatorInfo, contract.SIMULATOR_INFO, self.on_info, LATCHED)
         self.create_subscription(String, contract.ROBOT_DESCRIPTION, self.on_description, LATCHED)
         self.create_subscription(DiagnosticArray, contract.DIAGNOSTICS, self.on_diagnostics, RELIABLE)
@@ -112,8 +114,6 @@ class Probe(LeanNode):
     # -- observations --------------------------------------------------------------------------------
     def on_sensor(self, topic: str, message: object) -> None:
         self.observed.samples[topic].append((stamp_of(message), message.header.frame_id))
-        clock = self.observed.clock[-1] if self.observed.clock else 0
-        self.observed.ahead[topic] = max(self.observed.ahead.get(topic, 0), stamp_of(message) - clock)
 
     def on_clock(self, message: Clock) -> None:
         self.observed.clock.append(message.clock.sec * 1_000_000_000 + message.clock.nanosec)
@@ -155,5 +155,10 @@ class Probe(LeanNode):
         o.answered += 1
 
     def finish(self) -> Observations:
+        """What was observed; each sensor's lead over the sim time the run reached (a loaded machine may
+        deliver /clock late, so the lead is judged against the end, not at each arrival)."""
+        o = self.observed
+        end = max(o.clock) if o.clock else 0
+        o.ahead = {topic: max(s for s, _ in samples) - end for topic, samples in o.samples.items() if samples}
         self.observed.wall_seconds = time.monotonic() - self.started
         return self.observed

@@ -48,6 +48,16 @@ class StampedBuffer(Generic[Value]):
         key = self._stamps[index - 1]
         return key, self._items[key]
 
+    def nearest(self, stamp: int, within: int) -> tuple[int, Value] | None:
+        """The value whose stamp is nearest `stamp` (the earlier one of two as near), if it is no more
+        than `within` [ns] away, with its stamp."""
+        index = bisect.bisect_left(self._stamps, stamp)
+        candidates = [self._stamps[i] for i in (index - 1, index) if 0 <= i < len(self._stamps)]
+        if not candidates:
+            return None
+        key = min(candidates, key=lambda k: (abs(k - stamp), k))
+        return (key, self._items[key]) if abs(key - stamp) <= within else None
+
     def prune(self, before: int) -> None:
         """Forget every value stamped before `before`."""
         index = bisect.bisect_left(self._stamps, before)

@@ -36,6 +36,7 @@ from iauv_msgs.msg import GraspPlan, MissionPhase, PoseEstimateStatus
 
 HORIZON_NS = 2_000_000_000  # inputs older than this behind the newest tick are forgotten
 SENSOR_NOTES = 8  # sensor stamps kept per sensor for a restart
+PLACEMENT_WITHIN_NS = 20_000_000  # a camera frame is placed at a tick at most this far from its stamp
 
 
 @dataclass(frozen=True)
@@ -303,10 +304,14 @@ class TickedNode(StackNode):
 
     # -- helpers for subclasses ----------------------------------------------------------------------
     def placement_at(self, stamp: int, frame: str) -> pin.SE3 | None:
-        """Where a robot frame was in the navigation's frame at the tick `stamp`: the navigation
-        estimate of that tick and the robot's forward kinematics at its joint_states (None if either
-        is no longer, or not yet, there)."""
-        joints, odometry = self.joints.at(stamp), self.odometry.at(stamp)
+        """Where a robot frame was in the navigation's frame at `stamp` [ns]: the navigation estimate and
+        the robot's forward kinematics of the tick nearest it (a camera frame of a world whose sensors keep
+        their own clock is stamped between ticks; docs/interfaces.md, "Ticks and stamps"). None if that
+        tick is more than PLACEMENT_WITHIN_NS away, or its estimate no longer, or not yet, there."""
+        nearest = self.joints.nearest(stamp, PLACEMENT_WITHIN_NS)
+        if nearest is None:
+            return None
+        joints, odometry = nearest[1], self.odometry.at(nearest[0])
         if joints is None or odometry is None or self.robot is None:
             return None
         q = self.robot.configuration(dict(zip(joints.name, joints.position, strict=True)))
