@@ -111,3 +111,39 @@ def test_a_campaign_on_a_scheduler_survives_a_killed_worker(tmp_path: Path) -> N
         for p in (*workers, scheduler):
             p.kill()
             p.wait()
+
+
+def test_ctrl_c_keeps_what_is_done_and_resume_runs_only_the_rest(tmp_path: Path) -> None:
+    out = tmp_path / "resume"
+    process = campaign(tmp_path, "resume", [5, 6], "--workers", "1")
+    try:
+        deadline = time.monotonic() + 600
+        while time.monotonic() < deadline and not list(out.glob("runs/*/result.json")):
+            time.sleep(0.5)
+        assert list(out.glob("runs/*/result.json")), "the first run did not finish"
+        process.send_signal(signal.SIGINT)
+        output, _ = process.communicate(timeout=180)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 130, output[-3000:]
+    assert "interrupted" in output
+    assert [r["var_seed"] for r in read_table(out)] == [5]  # the tables hold what was done
+    assert wait_until_gone(str(out)), f"left behind: {processes_naming(str(out))}"
+    (first,) = out.glob("runs/*/result.json")
+    kept = first.stat().st_mtime_ns
+    again = campaign(tmp_path, "resume", [5, 6], "--workers", "1", "--resume")
+    output, _ = again.communicate(timeout=900)
+    assert again.returncode == 0, output[-3000:]
+    assert "(1 already done)" in output
+    assert sorted(r["var_seed"] for r in read_table(out)) == [5, 6]
+    assert first.stat().st_mtime_ns == kept  # the finished run was not run again
+
+
+def wait_until_gone(text: str, timeout: float = 60.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if not processes_naming(text):
+            return True
+        time.sleep(0.5)
+    return False

@@ -322,6 +322,10 @@ def run(arguments: Any, console: Console) -> int:
         say("interrupted: shutting down")
         outcome["interrupted"] = True
     finally:
+        # A second Ctrl-C or SIGTERM (a campaign stopping its worker sends both) must not cut the stop
+        # short: the nodes run in sessions of their own and would outlive the mission.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
         stop_all([p for p in processes if p is not recorder])
         stop_all([recorder])
         executor.shutdown()
