@@ -8,7 +8,6 @@ has its own folder (runs/NNNN-ID: run.json, config.yaml, mission.log, mission/) 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import signal
 import sys
@@ -25,7 +24,7 @@ from iauv_common.validation import ConfigurationError
 from iauv_tools.campaign.engine import EngineError, TlsFiles, local_cluster, remote_client
 from iauv_tools.campaign.report import write_campaign_report
 from iauv_tools.campaign.results import collect_rows, write_tables
-from iauv_tools.campaign.run import RESULT, finished_result, run_directory, run_mission
+from iauv_tools.campaign.run import RESULT, finished_result, run_directory, run_mission, variable_columns
 from iauv_tools.campaign.spec import RunSpec, expand, load_spec
 from iauv_tools.cli import build_parser
 from iauv_tools.launch.mission_config import load_mission_config
@@ -174,7 +173,7 @@ def error_row(out: Path, r: RunSpec, error: BaseException) -> dict[str, Any]:
     row = {
         "run_id": r.run_id,
         "index": r.index,
-        **{f"var_{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in sorted(r.variables.items())},
+        **variable_columns(r.variables),
         "status": "error",
         "outcome": "ERROR",
         "completed": False,

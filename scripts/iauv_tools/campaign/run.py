@@ -142,6 +142,11 @@ def _get(tree: Any, *path: str) -> Any:
     return tree
 
 
+def variable_columns(variables: dict[str, Any]) -> dict[str, Any]:
+    """A run's variables as table columns (var_NAME; vectors as JSON text)."""
+    return {f"var_{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in sorted(variables.items())}
+
+
 def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bool, wall: float) -> dict[str, Any]:
     """The run's row: its variables, outcome, the mission's figures (None where the run has none)."""
     mission = folder / "mission"
@@ -161,7 +166,7 @@ def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bo
     row: dict[str, Any] = {
         "run_id": run["run_id"],
         "index": run["index"],
-        **{f"var_{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in sorted(run["variables"].items())},
+        **variable_columns(run["variables"]),
         "status": status,
         "outcome": final,
         "completed": final == "COMPLETED",

@@ -13,6 +13,7 @@ import xml.etree.ElementTree as ElementTree
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
@@ -56,11 +57,4 @@ def edge_transforms(edges: tuple[JointEdge, ...], placements: dict[str, Array]) 
 
     placements: the 4x4 world placement of each link [m].
     """
-    out = []
-    for edge in edges:
-        parent = placements[edge.parent]
-        inverse = np.eye(4)
-        inverse[:3, :3] = parent[:3, :3].T
-        inverse[:3, 3] = -parent[:3, :3].T @ parent[:3, 3]
-        out.append(inverse @ placements[edge.child])
-    return out
+    return [(pin.SE3(placements[edge.parent]).actInv(pin.SE3(placements[edge.child]))).homogeneous for edge in edges]
