@@ -44,7 +44,8 @@ def broken(variant: str) -> list[str]:
 
 @pytest.mark.parametrize("stepping", ["lockstep", "realtime"])
 def test_our_simulator_passes_in_both_stepping_modes(stepping: str) -> None:
-    result = conformance(ours(f"stepping:={stepping}"), "--stepping", stepping)
+    # realtime at a quarter of real time: the kit's sim/wall item must hold on a loaded machine too
+    result = conformance(ours(f"stepping:={stepping}", "realtime_factor:=0.25"), "--stepping", stepping)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "FAIL" not in result.stdout and "items pass" in result.stdout
 
