@@ -77,3 +77,18 @@ def test_the_judgement_of_a_silent_world_fails_every_item_it_can_check() -> None
     assert all(isinstance(i, Item) for i in items)
     assert [i.name for i in items if i.passed is True] == []
     assert next(i for i in items if i.name == "simulator/info").measured == "not published"
+
+
+def clock(ticks: list[int], clocks: list[int]) -> Item:
+    observed = Observations(ticks=ticks, clock=clocks)
+    return next(i for i in judge(observed, "realtime", {}) if i.name == "/clock")
+
+
+def test_a_tick_without_its_clock_fails_inside_the_received_window_only() -> None:
+    ticks = list(range(0, 100, 10))
+    assert clock(ticks, ticks).passed is True
+    # the probe stopped between the last tick's /clock and its joint_states, or matched /clock late
+    assert clock(ticks, ticks[1:-1]).passed is True
+    gap = clock(ticks, [t for t in ticks if t != 50])
+    assert gap.passed is False and gap.measured == "1 ticks without their /clock"
+    assert clock(ticks, []).measured == "not published"

@@ -117,14 +117,7 @@ def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> lis
             )
     items.append(Item("joint_states: reliable", o.reliable.get(contract.JOINT_STATES, False), "", "reliable"))
     items += tick_items(o)
-    items.append(
-        Item(
-            "/clock",
-            bool(o.clock) and set(o.ticks) <= set(o.clock),
-            f"{len(set(o.ticks) - set(o.clock))} ticks without their /clock" if o.clock else "not published",
-            "the sim time of every tick",
-        )
-    )
+    items.append(clock_item(o))
     lockstep = (stepping or (info or {}).get("stepping")) == "lockstep"
     if lockstep:
         period = (info or {}).get("control_period_ns", 0)
@@ -192,3 +185,14 @@ def tick_items(o: Observations) -> list[Item]:
         Item("joint_states: no tick missing", gaps == 0, f"{gaps} gaps", "0"),
         Item("answered", o.answered > 0, f"{o.answered} ticks answered by the probe", "> 0"),
     ]
+
+
+def clock_item(o: Observations) -> Item:
+    """Every tick between the first and the last /clock received has its /clock. Ticks outside that window
+    are not judged: before it the probe's /clock reader may not have matched yet, after it the tick's
+    /clock (published first, on another topic) may still be on its way when the probe stops."""
+    if not o.clock:
+        return Item("/clock", False, "not published", "the sim time of every tick")
+    first, last = min(o.clock), max(o.clock)
+    missing = {t for t in o.ticks if first <= t <= last} - set(o.clock)
+    return Item("/clock", not missing, f"{len(missing)} ticks without their /clock", "the sim time of every tick")
