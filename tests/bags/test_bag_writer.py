@@ -3,6 +3,9 @@ read, readable up to the last flush when the writer never closes (a killed recor
 
 from __future__ import annotations
 
+import resource
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -11,7 +14,7 @@ from iauv_common.message_definitions import stack_typestore
 from rosbags.highlevel import AnyReader
 
 from iauv_tools.bags.read import iter_messages, summarise
-from iauv_tools.bags.writer import BagWriter
+from iauv_tools.bags.writer import BagWriter, NoRoomError
 
 ZERO = {"sec": 0, "nsec": 0}
 QOS = [
@@ -41,6 +44,7 @@ def test_a_closed_bag_reads_back_with_rosbags_and_our_reader(tmp_path: Path) -> 
     for k, data in enumerate(strings(20)):
         writer.write(channel, 10**9 + k * 10**7, data)
     writer.close()
+    assert sorted(p.name for p in (tmp_path / "bag").iterdir()) == ["bag_0.mcap", "metadata.yaml"]
     metadata = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert metadata["version"] == 9 and metadata["message_count"] == 20
     assert metadata["topics_with_message_count"][0]["topic_metadata"]["offered_qos_profiles"] == QOS
@@ -65,3 +69,39 @@ def test_a_bag_never_closed_keeps_every_flushed_message(tmp_path: Path) -> None:
     summary = summarise(tmp_path / "bag")
     assert not summary.from_footer and summary.topics["/text"].count == 20
     assert len(list(iter_messages(tmp_path / "bag", {"/text"}))) == 20
+
+
+@contextmanager
+def file_size_limit(size: int) -> Iterator[None]:
+    """No file of this process grows past `size` bytes (EFBIG: Python ignores SIGXFSZ)."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (size, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+
+
+def test_a_bag_with_no_room_left_is_cut_back_to_its_last_flush_and_reads(tmp_path: Path) -> None:
+    writer = BagWriter(tmp_path / "bag", chunk_size=1 << 30)
+    channel = writer.add_topic("/text", "std_msgs/msg/String", QOS)
+    data = strings(1)[0]
+    written = flushed = 0
+    with file_size_limit(64 * 1024), pytest.raises(NoRoomError) as raised:
+        while True:
+            writer.write(channel, 10**9 + written * 10**7, data)
+            written += 1
+            if written % 100 == 0:
+                writer.flush()
+                flushed = written
+    assert 0 < flushed < written and raised.value.filename == str(writer.path)
+    end = 13 + 29 + 8  # DataEnd, Footer, magic
+    assert writer.path.stat().st_size == writer.flushed_bytes + end <= 64 * 1024 + end
+    assert not writer.reserve.exists()
+    metadata = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    summary = summarise(tmp_path / "bag")
+    assert summary.problem is None and summary.topics["/text"].count == metadata["message_count"] == flushed
+    with AnyReader([tmp_path / "bag"], default_typestore=stack_typestore()) as reader:
+        assert sum(1 for _ in reader.messages()) == flushed
+    writer.close()  # closed already: nothing more is written
+    assert writer.path.stat().st_size == writer.flushed_bytes + end

@@ -3,12 +3,14 @@ estimator stopped for 2 s (SIGSTOP, then SIGCONT), a foreign publisher of thrust
 the vehicle controller killed (SIGKILL). The mission ends in one final phase, the safe abort, with the
 reason; the simulator counted the foreign commands and saw the second publisher, the silent thrusters
 went to their safe state, and every result file is there and readable. A disk too small for the
-mission's bag is refused before anything starts."""
+mission's bag is refused before anything starts; a disk that fills while the mission runs (a small
+tmpfs of its own, in a mount namespace) ends it in a clean abort with its results written."""
 
 from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -96,3 +98,43 @@ def test_a_disk_too_small_for_the_bag_is_refused_before_anything_starts(tmp_path
     assert result.returncode == 2 and "MB free, a mission needs about" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
     assert not (tmp_path / "out" / "logs").exists()
+
+
+def can_mount_a_file_system() -> bool:
+    probe = subprocess.run(["unshare", "--mount", "mount", "-t", "tmpfs", "tmpfs", "/mnt"], capture_output=True)
+    return shutil.which("unshare") is not None and probe.returncode == 0
+
+
+@pytest.mark.skipif(not can_mount_a_file_system(), reason="needs root to mount a tmpfs in a mount namespace")
+def test_a_disk_that_fills_during_the_mission_ends_it_in_a_clean_abort(tmp_path: Path) -> None:
+    disk, copy = tmp_path / "disk", tmp_path / "copy"
+    disk.mkdir()
+    config = tmp_path / "small-bag.yaml"
+    config.write_text("mission: {bag_rate: 0.1}\n")  # passes the free-space check; the bag needs ~10 MB/s
+    out = disk / "out"
+    # The tmpfs lives in the namespace of this shell only: the results are copied out before it ends.
+    script = (
+        f'mount -t tmpfs -o size=40m tmpfs "{disk}" || exit 99; '
+        f'"{IAUV}" mission --quiet --seed 3 --config "{config}" --out "{out}"; code=$?; '
+        f'cp -a "{out}" "{copy}"; exit $code'
+    )
+    try:
+        result = subprocess.run(["unshare", "--mount", "sh", "-c", script], capture_output=True, text=True, timeout=600)
+        left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
+    finally:
+        kill_leftovers(out)
+    assert result.returncode == 1, result.stderr[-2000:]
+    assert not left, f"left behind: {left}"
+    assert "Traceback" not in result.stderr, result.stderr[-3000:]
+    outcome = json.loads((copy / "mission.json").read_text())
+    assert outcome["phase"] == "ABORTED" and "the disk filled up" in outcome["reason"], outcome
+    assert outcome["sim_time"] > 0.5, outcome  # it filled while running, not at the start
+    assert not (copy / ".results-reserve").exists()
+    metrics = json.loads((copy / "metrics.json").read_text())
+    assert metrics["final_phase"] == "ABORTED"
+    info = subprocess.run([IAUV, "bag", "info", str(copy / "bag")], capture_output=True, text=True, timeout=60)
+    assert info.returncode == 0 and "no summary" in info.stdout, info.stdout + info.stderr
+    recorder_log = (copy / "logs" / "recorder.log").read_text()
+    assert "no room for the bag" in recorder_log, recorder_log[-2000:]
+    for log in (copy / "logs").iterdir():
+        assert "Traceback" not in log.read_text(), log.name

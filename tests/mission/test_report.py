@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from iauv_common.parameter_files import merge
 from iauv_mission.report import analysis_end_ns, bag_of, mission_context
+from iauv_mission.report.metrics import forward_speed_text
 
 from iauv_tools.launch.mission_config import parameter_file
 from tests.support import configuration
@@ -49,3 +50,10 @@ def test_a_run_is_analysed_until_its_final_phase_plus_the_post_completion_time()
     assert analysis_end_ns({"transitions": aborted, "post_completion_time": 0.5}) == 8_500_000_000
     assert analysis_end_ns({"transitions": transitions}) is None  # a mission.json of before
     assert analysis_end_ns({"transitions": transitions[:1], "post_completion_time": 5.0}) is None
+
+
+def test_a_mission_that_ended_before_cruising_says_so_instead_of_nan() -> None:
+    short = {"cruise_speed": 0.25, "min_speed_after_acceleration": float("nan"), "min_speed_ratio": float("nan")}
+    assert forward_speed_text(short) == "forward speed: the mission ended before the acceleration to 0.25 m/s did"
+    cruising = {"cruise_speed": 0.25, "min_speed_after_acceleration": 0.24, "min_speed_ratio": 0.96}
+    assert forward_speed_text(cruising) == "forward speed after the acceleration >= 0.240 m/s (96% of 0.25)"

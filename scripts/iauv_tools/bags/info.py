@@ -35,7 +35,7 @@ def format_summary(summary: BagSummary) -> str:
         + (
             "from the file footer"
             if summary.from_footer
-            else "rebuilt by scanning the file (no footer: the recording did not close)"
+            else "rebuilt by scanning the file (no summary: the recording did not close normally)"
         ),
     ]
     if summary.problem:

@@ -6,7 +6,8 @@ a second on the steady clock, so that the first half second of sim time is not l
 /clock), and writes the serialized messages as received (raw subscriptions: nothing is deserialised),
 stamped with its ROS clock (sim time with --use-sim-time). It spins the lean executor and takes every
 message a wait finds. A chunk is written and metadata.yaml rewritten at least every --chunk-seconds;
-SIGINT and SIGTERM close the bag properly; a full disk ends the recording with exit status 3.
+SIGINT and SIGTERM close the bag properly; a full disk (or a quota, or a file size limit) ends the
+recording with exit status 3.
 
 With --ready-namespace NS it takes part in the stack's start-up handshake (docs/interfaces.md,
 "Start-up"): it publishes on NS/stack/node_ready that it is ready once it is subscribed, and matched, to
@@ -15,7 +16,6 @@ every topic the simulator's NS/simulator/info lists, so that a bag never lacks t
 
 from __future__ import annotations
 
-import errno
 import importlib
 import re
 import sys
@@ -34,7 +34,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from iauv_msgs.msg import Readiness, SimulatorInfo
-from iauv_tools.bags.writer import BagWriter, QosDict
+from iauv_tools.bags.writer import BagWriter, NoRoomError, QosDict
 from iauv_tools.cli import build_parser
 
 SKIP = set(contract.ROS_HOUSEKEEPING)  # as ros2 bag record leaves them out
@@ -133,7 +133,13 @@ class Recorder(LeanNode):
             profile, offered = offered_qos(self, topic)
             if not offered:
                 continue
-            self.channels[topic] = self.bag.add_topic(topic, msgtype, offered)
+            if self.closed:
+                return
+            try:
+                self.channels[topic] = self.bag.add_topic(topic, msgtype, offered)
+            except NoRoomError as error:
+                self.no_room(error)
+                return
             self.subscriptions_by_topic[topic] = self.create_subscription(
                 message_class(msgtype),
                 topic,
@@ -196,12 +202,8 @@ class Recorder(LeanNode):
             if time.monotonic() - self.last_flush >= self.chunk_seconds:
                 self.bag.flush()
                 self.last_flush = time.monotonic()
-        except OSError as error:
-            if error.errno != errno.ENOSPC:
-                raise
-            self.disk_full = True
-            self.closed = True
-            self.get_logger().fatal(f"the disk is full: the recording stops ({self.bag.path})")
+        except NoRoomError as error:
+            self.no_room(error)
 
     @property
     def counts(self) -> dict[str, int]:
@@ -211,10 +213,15 @@ class Recorder(LeanNode):
         self.closed = True
         try:
             self.bag.close()
-        except OSError as error:
-            if error.errno != errno.ENOSPC:
-                raise
-            self.disk_full = True
+        except NoRoomError as error:
+            self.no_room(error)
+
+    def no_room(self, error: NoRoomError) -> None:
+        self.disk_full = True
+        self.closed = True
+        self.get_logger().fatal(
+            f"{error.strerror}: the recording stops; {self.bag.path} keeps what was flushed until then"
+        )
 
 
 def default_output() -> Path:

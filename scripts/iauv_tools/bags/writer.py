@@ -4,20 +4,37 @@ messages. No rclpy: the recorder, the bag benchmark and the tests share it.
 
 Crash safety: `flush` closes the chunk in progress, writes it to the file and rewrites metadata.yaml,
 so that after a kill everything before the last flush is readable (`scripts/iauv bag info` rebuilds
-the summary a killed writer could not write).
+the summary a killed writer could not write). When the file system has no room left (a full disk, a
+quota, a file size limit), the writer cuts the file back to the end of its last complete flush, which
+metadata.yaml describes, ends it there with a footer without summary (valid MCAP: readers scan it,
+rosbags included), in room it set aside when it opened the bag, and raises `NoRoomError`.
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, BinaryIO
 
 import yaml
 from iauv_common.atomic_files import write_text_atomically
 from iauv_common.message_definitions import ros2msg_definition, stack_typestore
-from mcap.writer import CompressionType, Writer
+from mcap.data_stream import RecordBuilder
+from mcap.records import DataEnd, Footer
+from mcap.writer import MCAP0_MAGIC, CompressionType, Writer
 
 QosDict = dict[str, Any]
+# The errors of a file system that cannot hold more: full, over quota, over the process's file size limit.
+NO_ROOM_ERRORS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG})
+END_RESERVE_BYTES = 64 * 1024  # set aside for the end of a bag cut short (the end itself takes 50 bytes)
+
+
+class NoRoomError(OSError):
+    """The bag could not grow; it was cut back to its last complete flush."""
 
 
 def yaml_text(data: object) -> str:
@@ -31,9 +48,13 @@ class BagWriter:
         folder.mkdir(parents=True)
         self.folder = folder
         self.path = folder / f"{folder.name}_0.mcap"
+        self.reserve = folder / ".end-reserve"
+        self.reserve.write_bytes(bytes(END_RESERVE_BYTES))
         self.stream: BinaryIO = open(self.path, "wb")  # noqa: SIM115 - closed in close()
         self.writer = Writer(self.stream, chunk_size=chunk_size, compression=CompressionType.NONE)
         self.writer.start(profile="ros2", library="iauv_tools")
+        self.stream.flush()
+        self.flushed_bytes = self.stream.tell()  # the file's length at the end of the last complete flush
         self.schemas: dict[str, int] = {}
         self.hashes: dict[str, str] = {}
         self.topics: dict[int, tuple[str, str, list[QosDict]]] = {}
@@ -45,39 +66,71 @@ class BagWriter:
     def add_topic(self, topic: str, msgtype: str, offered_qos: list[QosDict]) -> int:
         """A channel for `topic` of type `msgtype` (as sensor_msgs/msg/Image) with its publishers'
         offered QoS profiles (rosbag2 v9 form); returns its id."""
-        if msgtype not in self.schemas:
-            self.schemas[msgtype] = self.writer.register_schema(
-                name=msgtype, encoding="ros2msg", data=ros2msg_definition(msgtype).encode()
+        with self.room():
+            if msgtype not in self.schemas:
+                self.schemas[msgtype] = self.writer.register_schema(
+                    name=msgtype, encoding="ros2msg", data=ros2msg_definition(msgtype).encode()
+                )
+                self.hashes[msgtype] = stack_typestore().hash_rihs01(msgtype)
+            channel = self.writer.register_channel(
+                topic=topic,
+                message_encoding="cdr",
+                schema_id=self.schemas[msgtype],
+                metadata={"offered_qos_profiles": yaml_text(offered_qos)},
             )
-            self.hashes[msgtype] = stack_typestore().hash_rihs01(msgtype)
-        channel = self.writer.register_channel(
-            topic=topic,
-            message_encoding="cdr",
-            schema_id=self.schemas[msgtype],
-            metadata={"offered_qos_profiles": yaml_text(offered_qos)},
-        )
         self.topics[channel] = (topic, msgtype, offered_qos)
         self.counts[channel] = 0
         return channel
 
     def write(self, channel: int, log_time: int, data: bytes) -> None:
-        self.writer.add_message(channel, log_time, data, log_time)
+        with self.room():
+            self.writer.add_message(channel, log_time, data, log_time)
         self.counts[channel] += 1
         self.start_ns = log_time if self.start_ns is None else min(self.start_ns, log_time)
         self.end_ns = max(self.end_ns, log_time)
 
     def flush(self) -> None:
         """Close the chunk in progress, write it to the file and rewrite metadata.yaml."""
-        self.writer.flush()
-        self.write_metadata()
+        with self.room():
+            self.writer.flush()
+            self.stream.flush()
+            self.write_metadata()
+            self.flushed_bytes = self.stream.tell()
 
     def close(self) -> None:
         if self.closed:
             return
+        with self.room():
+            self.writer.finish()
+            self.stream.close()
+            self.write_metadata()
         self.closed = True
-        self.writer.finish()
-        self.stream.close()
-        self.write_metadata()
+        self.reserve.unlink(missing_ok=True)
+
+    @contextmanager
+    def room(self) -> Iterator[None]:
+        """Turn a file system with no room left into `NoRoomError`, after cutting the file back."""
+        try:
+            yield
+        except OSError as error:
+            if error.errno not in NO_ROOM_ERRORS:
+                raise
+            self.closed = True
+            with contextlib.suppress(OSError):
+                self.stream.close()  # the buffer still holds what did not fit: it is dropped with the file's tail
+            self.end_cut_short()
+            raise NoRoomError(error.errno, f"no room for the bag: {error.strerror}", str(self.path)) from error
+
+    def end_cut_short(self) -> None:
+        """Cut the file back to the last complete flush and end it: DataEnd (no CRC), a Footer that
+        points at no summary, the magic (the MCAP specification's minimal end)."""
+        os.truncate(self.path, self.flushed_bytes)
+        self.reserve.unlink(missing_ok=True)
+        end = RecordBuilder()
+        DataEnd(data_section_crc=0).write(end)
+        Footer(summary_start=0, summary_offset_start=0, summary_crc=0).write(end)
+        with contextlib.suppress(OSError), open(self.path, "ab") as stream:
+            stream.write(end.end() + MCAP0_MAGIC)
 
     def write_metadata(self) -> None:
         """metadata.yaml as rosbag2 writes it (version 9), replaced atomically."""

@@ -22,6 +22,7 @@ class NodeProcess:
     log: Path
     process: subprocess.Popen | None = None
     expected_exit: bool = False
+    exit_meanings: dict[int, str] = field(default_factory=dict)  # exit status -> what it says, for the user
     handle: IO[str] | None = field(default=None, repr=False)
 
     def start(self, env: dict[str, str]) -> None:
@@ -93,5 +94,6 @@ def first_unexpected_exit(processes: list[NodeProcess]) -> str | None:
     for process in processes:
         code = process.exit_code()
         if code is not None and not process.expected_exit:
-            return f"{process.name} exited with code {code} (log: {process.log})"
+            meaning = f": {process.exit_meanings[code]}" if code in process.exit_meanings else ""
+            return f"{process.name} exited with code {code}{meaning} (log: {process.log})"
     return None

@@ -39,6 +39,7 @@ from std_msgs.msg import String
 
 from iauv_msgs.msg import MissionPhase, Readiness
 from iauv_tools import environment
+from iauv_tools.bags.recorder import DISK_FULL
 from iauv_tools.cli import build_parser
 from iauv_tools.domains import acquire_domain_id
 from iauv_tools.launch.console import Console
@@ -53,6 +54,9 @@ from iauv_tools.launch.mission_config import (
 from iauv_tools.live.port import port_problem
 
 RECORDER = "/iauv_tools/recorder"
+# Room kept for mission.json, metrics.json and the figures (under 1 MB in a mission) should the bag fill the disk.
+RESULTS_RESERVE_BYTES = 8 * 1024 * 1024
+DISK_FULL_FAILURE = "the disk filled up; the bag keeps what was flushed until then"
 # The stack's nodes: (package, executable, class); the sequencer last.
 STACK = [
     ("iauv_perception", "navigation", "iauv_perception.navigation_node:Navigation"),
@@ -84,13 +88,25 @@ def output_directory(path: str | None) -> Path:
 
 
 def check_free_space(out: Path, config: MissionConfig) -> None:
-    needed = config.mission.bag_rate * config.mission.expected_duration * 1e6
+    needed = config.mission.bag_rate * config.mission.expected_duration * 1e6 + RESULTS_RESERVE_BYTES
     free = shutil.disk_usage(out).free
     if free < needed:
         raise MissionError(
             f"--out {out}: {free / 1e6:.0f} MB free, a mission needs about {needed / 1e6:.0f} MB (mission.bag_rate "
             f"{config.mission.bag_rate} MB/s x expected_duration {config.mission.expected_duration} s)"
         )
+
+
+def reserve_room(out: Path) -> Path:
+    """Set aside RESULTS_RESERVE_BYTES of the output's file system, so that the results can still be
+    written when the bag fills the disk; released (unlinked) before they are written."""
+    reserve = out / ".results-reserve"
+    descriptor = os.open(reserve, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    try:
+        os.posix_fallocate(descriptor, 0, RESULTS_RESERVE_BYTES)
+    finally:
+        os.close(descriptor)
+    return reserve
 
 
 class MissionMonitor(LeanNode):
@@ -270,6 +286,7 @@ def run(arguments: Any, console: Console) -> int:
             NAMESPACE,
         ],
         logs / "recorder.log",
+        exit_meanings={DISK_FULL: DISK_FULL_FAILURE},
     )
     processes = [recorder, *stack_processes(config, arguments, files, logs)]
     if arguments.live is not None:
@@ -304,6 +321,7 @@ def run(arguments: Any, console: Console) -> int:
     }
     started = time.monotonic()
     failure = None
+    reserve = reserve_room(out)
     try:
         for process in processes:
             process.start(env)
@@ -328,6 +346,7 @@ def run(arguments: Any, console: Console) -> int:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         stop_all([p for p in processes if p is not recorder])
         stop_all([recorder])
+        reserve.unlink(missing_ok=True)
         executor.shutdown()
         spinner.join(timeout=5.0)
         phase = monitor.phase
@@ -335,9 +354,6 @@ def run(arguments: Any, console: Console) -> int:
         rclpy.try_shutdown()
         if lease is not None:
             lease.release()
-    recorder_code = recorder.exit_code()
-    if recorder_code == 3 and failure is None:
-        failure = "the disk filled up: the recorder stopped"
     final = Phase(phase.phase).name if phase is not None else "IDLE"
     reason = phase.reason if phase is not None else (failure or "the mission never started")
     if final not in ("COMPLETED", "ABORTED"):

@@ -194,8 +194,7 @@ def summary(m: dict[str, Any]) -> list[str]:
         f"final phase {m['final_phase']} after {m['duration']:.1f} s; object {held} at the end, "
         f"lifted {100 * g['lift_at_end']:.1f} cm (max {100 * g['max_lift']:.1f} cm)",
         f"fingertip forces max {max_force:.1f} N (limit {g['force_limit']:.0f} N)",
-        f"forward speed after the acceleration >= {v['min_speed_after_acceleration']:.3f} m/s "
-        f"({100 * v['min_speed_ratio']:.0f}% of {v['cruise_speed']:.2f}); max x-error "
+        forward_speed_text(v) + "; max x-error "
         f"{100 * v['pose_error']['x']['max_abs']:.2f} cm, max pitch error {pitch:.2f} deg",
         f"arm position error rms {100 * arm['rms']:.2f} cm (max {100 * arm['max_abs']:.2f} cm); "
         f"pose estimates {perception['frames_with_pose']}/{perception['frames']} frames, median error "
@@ -204,6 +203,15 @@ def summary(m: dict[str, Any]) -> list[str]:
     if "timing" in m:
         lines.append(timing_line(m["timing"]))
     return lines
+
+
+def forward_speed_text(v: dict[str, Any]) -> str:
+    if np.isnan(v["min_speed_after_acceleration"]):
+        return f"forward speed: the mission ended before the acceleration to {v['cruise_speed']:.2f} m/s did"
+    return (
+        f"forward speed after the acceleration >= {v['min_speed_after_acceleration']:.3f} m/s "
+        f"({100 * v['min_speed_ratio']:.0f}% of {v['cruise_speed']:.2f})"
+    )
 
 
 def timing_line(t: dict[str, Any]) -> str:
