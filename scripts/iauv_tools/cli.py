@@ -255,6 +255,11 @@ def add_conformance(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--rate", action="append", default=[], metavar="TOPIC=HZ", help="a sensor rate other than the paper's"
     )
+    parser.add_argument(
+        "--expect-restart",
+        action="store_true",
+        help="restart (or reset) the simulator while the kit runs: the restart is checked too",
+    )
 
 
 def add_docs(sub: argparse._SubParsersAction) -> None:

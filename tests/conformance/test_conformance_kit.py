@@ -1,12 +1,15 @@
 """`scripts/iauv conformance` (iauv_tools.conformance, issue 14): it passes against our simulator in
 both stepping modes, and fails, naming the item, against deliberately broken variants (a wrong rate,
-a wrong frame, a tick without joint_states, a non-finite command accepted)."""
+a wrong frame, a tick without joint_states, a non-finite command accepted); with --expect-restart it
+follows our simulator stopped and started again mid-run."""
 
 from __future__ import annotations
 
 import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 
@@ -65,6 +68,52 @@ def test_a_broken_simulator_fails_and_the_report_names_the_item(simulator: list[
     assert result.returncode == 1, result.stdout + result.stderr
     failed = [line for line in result.stdout.splitlines() if line.startswith("FAIL")]
     assert any(item in line for line in failed), result.stdout
+
+
+def stop_process(process: subprocess.Popen) -> None:
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(30)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+
+
+def test_a_simulator_restarted_while_the_kit_runs_passes_the_restart_items(tmp_path: Path) -> None:
+    """Our simulator stopped and started again mid-run: sim time goes back to 0, a new session, the
+    handshake again, ticks answered after it."""
+    first_log = tmp_path / "first.log"
+    with open(first_log, "w") as log:
+        first = subprocess.Popen(ours(), stdout=log, stderr=subprocess.STDOUT)
+    kit = subprocess.Popen(
+        [IAUV, "conformance", "--duration", "25", "--stepping", "lockstep", "--expect-restart"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    second = None
+    try:
+        deadline = time.monotonic() + 120
+        while "first tick: stepping" not in first_log.read_text() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        time.sleep(2.0)  # some ticks, the delayed one and the non-finite command among them
+        stop_process(first)
+        second = subprocess.Popen(ours(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        output, errors = kit.communicate(timeout=300)
+    finally:
+        for process in (first, second, kit):
+            if process is not None and process.poll() is None:
+                stop_process(process)
+    restart = [line for line in output.splitlines() if "restart:" in line]
+    assert len(restart) == 5 and all(line.startswith("PASS") for line in restart), output + errors
+    assert kit.returncode == 0, output + errors
+
+
+def test_a_restart_that_never_came_fails_when_one_was_expected() -> None:
+    ticks = list(range(0, 100, 10))
+    items = judge(Observations(ticks=ticks, clock=ticks), "lockstep", {}, expect_restart=True)
+    restart = [i for i in items if i.name.startswith("restart:")]
+    assert [(i.name, i.passed) for i in restart] == [("restart: sim time goes back", False)]
 
 
 def test_no_simulator_is_one_line_and_status_2() -> None:

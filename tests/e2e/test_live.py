@@ -11,12 +11,18 @@ import shutil
 import signal
 import socket
 import subprocess
+import time
 from collections import defaultdict
 from pathlib import Path
 
 import pytest
+import rclpy
 from iauv_common.message_definitions import stack_typestore
+from iauv_common.ros.qos import LATCHED, RELIABLE
+from rclpy.context import Context
+from rclpy.node import Node
 from rosbags.highlevel import AnyReader
+from std_msgs.msg import String
 
 from iauv_tools.environment import REPO
 from tests.support.missions import IAUV
@@ -158,3 +164,45 @@ def test_the_foxglove_layout_names_topics_and_fields_a_mission_records(live_miss
         value = first[topic]
         for part in filter(None, field_path.replace("]", "").replace("[", ".").split(".")):
             value = value[int(part)] if part.isdigit() else getattr(value, part)
+
+
+def test_a_late_client_gets_the_latched_description_and_an_unwatched_topic_costs_nothing(
+    client: Path, tmp_path: Path
+) -> None:
+    """`scripts/iauv live` attached to a graph of a latched description and a 200 Hz stream: a client
+    connecting seconds later still receives the description (the bridge subscribes afresh), and the
+    stream, which no client watches, is never subscribed to, so nothing of it is forwarded."""
+    context = Context()
+    rclpy.init(context=context)
+    node = Node("graph", context=context)
+    description = node.create_publisher(String, "/late/robot_description", LATCHED)
+    stream = node.create_publisher(String, "/late/stream", RELIABLE)
+    description.publish(String(data="<robot name='late'/>"))
+    port = free_port()
+    live = subprocess.Popen([IAUV, "live", str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        sent, deadline = 0, time.monotonic() + 6.0
+        viewer = None
+        while time.monotonic() < deadline:
+            stream.publish(String(data=f"{sent}"))
+            sent += 1
+            if viewer is None and deadline - time.monotonic() < 3.0:  # seconds after the bridge came up
+                viewer = subprocess.Popen(
+                    ["node", "client.mjs", f"ws://127.0.0.1:{port}", "2.5", "/late/robot_description"],
+                    cwd=client,
+                    stdout=subprocess.PIPE,
+                    text=True,
+                )
+            time.sleep(0.005)
+        assert viewer is not None
+        seen, _ = viewer.communicate(timeout=60)
+    finally:
+        live.send_signal(signal.SIGINT)
+        log, _ = live.communicate(timeout=30)
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    topics = [json.loads(line)["topic"] for line in seen.splitlines()]
+    assert "/late/robot_description" in topics, (seen, log)
+    assert sent > 500
+    forwarded = int(log.split("[live] forwarded ")[1].split()[0])
+    assert 1 <= forwarded <= 2, log  # the description (once more if the client's subscription was renewed)

@@ -64,7 +64,7 @@ def main(argv: list[str]) -> int:
             executor.spin_once(timeout_sec=0.05)
         for _ in range(20):  # the diagnostics after the bad command
             executor.spin_once(timeout_sec=0.05)
-        items = judge(probe.finish(), arguments.stepping, rates)
+        items = judge(probe.finish(), arguments.stepping, rates, arguments.expect_restart)
     finally:
         executor.shutdown()
         probe.destroy_node()

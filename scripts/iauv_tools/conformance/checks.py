@@ -61,6 +61,16 @@ class Observations:
     tf_children: set[str] = field(default_factory=set)
     ahead: dict[str, int] = field(default_factory=dict)  # per topic: its newest stamp after the last /clock [ns]
     wall_seconds: float = 0.0
+    sessions: list[int] = field(default_factory=list)  # simulator/info's session, in arrival order
+    restart_index: int | None = None  # the first tick older than the one before it: the world restarted
+    wall_before_restart: float = 0.0  # [s] from the handshake to the last tick before the restart
+    answered_after_restart: int = 0
+
+    def ticks_before_restart(self) -> list[int]:
+        return self.ticks if self.restart_index is None else self.ticks[: self.restart_index]
+
+    def ticks_after_restart(self) -> list[int]:
+        return [] if self.restart_index is None else self.ticks[self.restart_index :]
 
 
 def rate_of(stamps: list[int]) -> float:
@@ -70,7 +80,9 @@ def rate_of(stamps: list[int]) -> float:
     return (len(unique) - 1) / ((unique[-1] - unique[0]) * 1e-9)
 
 
-def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> list[Item]:
+def judge(o: Observations, stepping: str | None, rates: dict[str, float], expect_restart: bool = False) -> list[Item]:
+    """Every item; with `expect_restart` (the simulator was restarted while the probe ran) the ticks
+    are judged before the restart, and the restart itself by its own items."""
     items: list[Item] = []
     info = o.info
     if info is None:
@@ -116,12 +128,13 @@ def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> lis
                 )
             )
     items.append(Item("joint_states: reliable", o.reliable.get(contract.JOINT_STATES, False), "", "reliable"))
-    items += tick_items(o)
+    ticks = o.ticks_before_restart() if expect_restart else o.ticks
+    items += tick_items(o, ticks)
     items.append(clock_item(o))
     lockstep = (stepping or (info or {}).get("stepping")) == "lockstep"
     if lockstep:
         period = (info or {}).get("control_period_ns", 0)
-        later = [t for t in o.ticks if o.delayed_tick is not None and t > o.delayed_tick]
+        later = [t for t in ticks if o.delayed_tick is not None and t > o.delayed_tick]
         following = later[0] - o.delayed_tick if later else None
         items.append(
             Item(
@@ -133,8 +146,9 @@ def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> lis
         )
     else:
         factor = (info or {}).get("realtime_factor", 1.0)
-        span = (o.ticks[-1] - o.ticks[0]) * 1e-9 if len(o.ticks) > 1 else 0.0
-        measured = span / o.wall_seconds if o.wall_seconds else 0.0
+        span = (ticks[-1] - ticks[0]) * 1e-9 if len(ticks) > 1 else 0.0
+        wall = o.wall_before_restart if expect_restart and o.restart_index is not None else o.wall_seconds
+        measured = span / wall if wall else 0.0
         items.append(
             Item(
                 "realtime: sim time / wall time",
@@ -167,15 +181,50 @@ def judge(o: Observations, stepping: str | None, rates: dict[str, float]) -> lis
             ", ".join(sorted(wanted)),
         )
     )
-    items.append(Item("a sim-time restart is followed", None, "not checked", "needs the simulator restarted mid-run"))
+    if expect_restart:
+        items += restart_items(o)
+    else:
+        items.append(Item("a sim-time restart", None, "not checked", "--expect-restart, and a restart while it runs"))
     return items
 
 
-def tick_items(o: Observations) -> list[Item]:
-    if not o.ticks:
+def restart_items(o: Observations) -> list[Item]:
+    """docs/interfaces.md, "Restarts": a new session on simulator/info, ticks from t = 0 again, on the grid
+    and without gaps, and the probe's answers taken (the handshake done again)."""
+    if o.restart_index is None:
+        return [Item("restart: sim time goes back", False, "no tick older than its predecessor", "a restart")]
+    before, after = o.ticks_before_restart(), o.ticks_after_restart()
+    period = (o.info or {}).get("control_period_ns") or 0
+    gaps = sum(1 for a, b in zip(after, after[1:], strict=False) if b - a != period)
+    sessions = list(dict.fromkeys(o.sessions))
+    return [
+        Item(
+            "restart: sim time goes back",
+            True,
+            f"from {before[-1] * 1e-9:.2f} s to {after[0] * 1e-9:.2f} s",
+            "a tick older than its predecessor",
+        ),
+        Item("restart: starts at t = 0", after[0] == 0, f"first tick {after[0] * 1e-9:g} s", "0 s"),
+        Item(
+            "restart: a new session",
+            len(sessions) >= 2,
+            " -> ".join(str(s) for s in sessions),
+            "simulator/info again, with another session",
+        ),
+        Item("restart: ticks after it", gaps == 0 and len(after) > 1, f"{len(after)} ticks, {gaps} gaps", "0 gaps"),
+        Item(
+            "restart: answered after it",
+            o.answered_after_restart > 0,
+            f"{o.answered_after_restart} ticks answered",
+            "> 0 (the handshake done again)",
+        ),
+    ]
+
+
+def tick_items(o: Observations, ticks: list[int]) -> list[Item]:
+    if not ticks:
         return [Item("joint_states: ticks", False, "no tick", "one per control period")]
     period = (o.info or {}).get("control_period_ns") or 0
-    ticks = o.ticks
     increasing = all(b > a for a, b in zip(ticks, ticks[1:], strict=False))
     on_grid = period > 0 and all(t % period == 0 for t in ticks)
     gaps = sum(1 for a, b in zip(ticks, ticks[1:], strict=False) if period and b - a != period)

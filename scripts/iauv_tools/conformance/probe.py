@@ -90,6 +90,7 @@ class Probe(LeanNode):
         self.started = time.monotonic()
 
     def on_info(self, message: SimulatorInfo) -> None:
+        self.observed.sessions.append(message.session)
         self.observed.info = {
             "contract_version": message.contract_version,
             "name": message.name,
@@ -113,7 +114,8 @@ class Probe(LeanNode):
 
     # -- observations --------------------------------------------------------------------------------
     def on_sensor(self, topic: str, message: object) -> None:
-        self.observed.samples[topic].append((stamp_of(message), message.header.frame_id))
+        if self.observed.restart_index is None:  # rates and frames are judged before a restart
+            self.observed.samples[topic].append((stamp_of(message), message.header.frame_id))
 
     def on_clock(self, message: Clock) -> None:
         self.observed.clock.append(message.clock.sec * 1_000_000_000 + message.clock.nanosec)
@@ -126,13 +128,17 @@ class Probe(LeanNode):
         for status in message.status:
             total += sum(int(v.value) for v in status.values if v.key.startswith("rejected "))
         self.rejected_now = total
-        if self.observed.bad_command_sent:
+        if self.observed.bad_command_sent and self.observed.restart_index is None:  # a new world counts anew
             self.observed.rejected_after = total
 
     # -- answering -----------------------------------------------------------------------------------
     def on_tick(self, state: JointState) -> None:
         stamp = stamp_of(state)
         o = self.observed
+        if o.ticks and stamp < o.ticks[-1] and o.restart_index is None:
+            o.restart_index = len(o.ticks)
+        elif o.restart_index is None:
+            o.wall_before_restart = time.monotonic() - self.started
         o.ticks.append(stamp)
         o.state_finite &= all(math.isfinite(v) for v in (*state.position, *state.velocity))
         if not self.declared or self.thrusters is None:
@@ -153,6 +159,8 @@ class Probe(LeanNode):
             effort = [-HOLD_GAIN * (position[j] - self.hold[j]) - 0.2 * HOLD_GAIN * velocity[j] for j in joints]
             publisher.publish(JointState(header=state.header, name=list(joints), effort=effort))
         o.answered += 1
+        if o.restart_index is not None:
+            o.answered_after_restart += 1
 
     def finish(self) -> Observations:
         """What was observed; each sensor's lead over the sim time the run reached (a loaded machine may

@@ -15,7 +15,7 @@ from iauv_common.ros.spinning import spin_until_signalled
 from rclpy.parameter import Parameter
 
 from iauv_tools.cli import build_parser
-from iauv_tools.live.bridge import LiveBridge
+from iauv_tools.live.bridge import ClientInterest, LiveBridge
 from iauv_tools.live.port import port_problem
 
 PROG = "scripts/iauv live"
@@ -27,17 +27,18 @@ def main(argv: list[str]) -> int:
     if problem:
         print(f"{PROG}: error: {problem}", file=sys.stderr)
         return 2
-    server = foxglove.start_server(name="iauv", host=arguments.host, port=arguments.port)
+    interest = ClientInterest()
+    server = foxglove.start_server(name="iauv", host=arguments.host, port=arguments.port, server_listener=interest)
     print(f"[live] serving the graph on ws://{arguments.host}:{server.port} (Foxglove: Open connection)", flush=True)
     rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    bridge = LiveBridge(server, arguments.image_rate)
+    bridge = LiveBridge(server, interest, arguments.image_rate)
     bridge.set_parameters([Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
     executor = LeanExecutor()
     executor.add_node(bridge)
     try:
         spin_until_signalled(executor)
     finally:
-        print(f"[live] forwarded {bridge.forwarded} messages on {len(bridge.channels)} topics", flush=True)
+        print(f"[live] forwarded {bridge.forwarded} messages; {len(bridge.channels)} topics advertised", flush=True)
         executor.shutdown()
         bridge.destroy_node()
         server.stop()
