@@ -10,13 +10,17 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import signal
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
 from iauv_common.message_definitions import stack_typestore
 from rosbags.highlevel import AnyReader
 
+from tests.e2e.test_mission_lifecycle import kill_leftovers, processes_naming, start_mission, wait_for
 from tests.support.missions import IAUV
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
@@ -55,3 +59,58 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
         commands = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=thrust)]
     assert len(commands) > 1000
     assert all(math.isfinite(v) for m in commands for v in m.thrust)
+
+
+FAULTS = """
+mission: {wall_timeout: 100.0}
+parameters:
+  simulator:
+    realtime_factor: 0.25
+    sensors: {camera: {outage_start: 4.5, outage_duration: 2.0}}
+"""
+OUTAGE = (4.5e9, 6.5e9)  # [ns] of sim time
+
+
+def test_a_camera_outage_and_a_stalled_controller_leave_the_stack_answering(tmp_path: Path) -> None:
+    """Realtime, the nodes in processes of their own: the camera publishes nothing for 2 s of sim time
+    (sensors.camera.outage_*, in TRACKING) and the gripper controller is stopped for 1 s of wall time
+    (SIGSTOP, SIGCONT) later. The vehicle controller answers ticks all through the outage, the stall
+    shows as unanswered ticks in the mission's timing, every thrust command is finite, and the mission
+    ends in one final phase (the wall timeout cuts it short: what is checked here comes before)."""
+    config = tmp_path / "faults.yaml"
+    config.write_text(FAULTS)
+    out = tmp_path / "mission"
+    options = ("--stepping", "realtime", "--processes", "separate", "--sensors", "noisy", "--config", str(config))
+    mission = start_mission(out, *options)
+    gripper = ("iauv_control/gripper_controller ", str(out))
+    try:
+        log = out / "logs" / "simulator.log"
+        assert wait_for(lambda: log.exists() and "first tick: stepping" in log.read_text(), 180)
+        time.sleep(8.0 / 0.25)  # about 8 s of sim time: after the outage
+        for pid in processes_naming(*gripper):
+            os.kill(pid, signal.SIGSTOP)
+        time.sleep(1.0)
+        for pid in processes_naming(*gripper):
+            os.kill(pid, signal.SIGCONT)
+        mission.communicate(timeout=600)
+    finally:
+        kill_leftovers(out)
+    outcome = json.loads((out / "mission.json").read_text())
+    assert outcome["phase"] in ("COMPLETED", "ABORTED") and "exited" not in outcome["reason"], outcome
+    assert outcome["sim_time"] > 9.0, outcome  # the stall came before the end
+    assert outcome["timing"]["unanswered_ticks"] > 0, outcome["timing"]
+    store = stack_typestore()
+    with AnyReader([out / "bag"], default_typestore=store) as reader:
+        wanted = {"/iauv/camera/image_raw": [], "/iauv/thrusters/command_stamped": []}
+        connections = [c for c in reader.connections if c.topic in wanted]
+        for connection, _, raw in reader.messages(connections=connections):
+            message = reader.deserialize(raw, connection.msgtype)
+            stamp = message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
+            wanted[connection.topic].append((stamp, getattr(message, "thrust", None)))
+    images = [s for s, _ in wanted["/iauv/camera/image_raw"]]
+    assert not [s for s in images if OUTAGE[0] <= s < OUTAGE[1]]
+    assert any(s < OUTAGE[0] for s in images) and any(s >= OUTAGE[1] for s in images)
+    thrust = wanted["/iauv/thrusters/command_stamped"]
+    during = [s for s, _ in thrust if OUTAGE[0] <= s < OUTAGE[1]]
+    assert len(during) > 20, len(during)  # of 200 ticks: how many is the machine's business
+    assert all(math.isfinite(v) for _, values in thrust for v in values)

@@ -87,3 +87,10 @@ def test_attenuation_fades_distant_colours_towards_the_water(setup) -> None:
     water = np.array(config.water_colour, dtype=float)
     assert np.linalg.norm(far - water) < np.linalg.norm(near - water)
     assert math.isfinite(float(far.sum()))
+
+
+def test_an_outage_covers_its_window_of_sim_time_only(setup) -> None:
+    _, config, _ = setup
+    assert not any(config.out(t) for t in (0.0, 5.0, 100.0))  # the shipped camera never fails
+    failing = config.model_copy(update={"outage_start": 4.0, "outage_duration": 2.0})
+    assert [failing.out(t) for t in (3.99, 4.0, 5.99, 6.0)] == [False, True, True, False]

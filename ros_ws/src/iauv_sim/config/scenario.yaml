@@ -111,3 +111,5 @@
         attenuation: false              # underwater light attenuation (Beer-Lambert, per channel)
         attenuation_coefficients: [0.45, 0.07, 0.05]   # [1/m] red, green, blue (clear coastal water)
         water_colour: [20, 70, 100]     # [r, g, b] of the water far away
+        outage_start: 0.0               # [s] no frame from here ...
+        outage_duration: 0.0            # [s] ... for this long (0: the camera never fails)

@@ -243,6 +243,12 @@ class Camera(Schema):
     attenuation: bool = field("underwater light attenuation (Beer-Lambert, per channel)")
     attenuation_coefficients: Vector3 = field("red, green, blue attenuation", "1/m")
     water_colour: list[int] = field("[r, g, b] of the water far away", min_length=3, max_length=3)
+    outage_start: float = field("sim time at which the camera stops publishing (occluded, failed)", "s", ge=0.0)
+    outage_duration: float = field("how long it publishes no frame from outage_start (0: never)", "s", ge=0.0)
+
+    def out(self, time: float) -> bool:
+        """Whether `time` [s] of sim time falls in the outage."""
+        return self.outage_start <= time < self.outage_start + self.outage_duration
 
     @model_validator(mode="after")
     def _background_grid(self) -> Camera:

@@ -281,7 +281,7 @@ class Simulator(LeanNode):
     def publish_off_path(self, now: int, due: dict[str, bool], evaluation: Evaluation) -> None:
         """What the loop does not wait for: camera image and info, ground truth, markers, diagnostics."""
         model = self.model
-        if due["camera"]:
+        if due["camera"] and not self.config.sensors.camera.out(now * 1e-9):
             stamp = self.sensor_stamp(now)
             pixels = self.renderer.render(self.camera_scene(), self.rng)
             self.image_pub.publish(msgs.image(stamp, contract.CAMERA_OPTICAL, pixels))
