@@ -191,7 +191,10 @@ def interrupt(*_: object) -> None:
 
 
 def main(argv: list[str]) -> int:
+    # Both set explicitly: a campaign started in the background inherits SIGINT ignored (POSIX shells
+    # do that to background jobs), and a user's `kill -INT` must still stop it as Ctrl-C does.
     signal.signal(signal.SIGTERM, interrupt)
+    signal.signal(signal.SIGINT, interrupt)
     return run(build_parser().parse_args(["campaign", *argv]))
 
 

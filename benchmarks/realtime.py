@@ -1,0 +1,54 @@
+"""The realtime targets of issue 13: `scripts/iauv mission --stepping realtime` at 0.25 m/s with noisy
+sensors and recording on, the simulator free-running at realtime_factor 1.0 (the target) and 0.5 and
+0.25 (what 2 cores hold). Per factor: whether the mission completed, the share of ticks that got all
+three commands within one control period of their joint_states, unanswered ticks, command age and
+latency p99, what the recorder lost (ticks the simulator stepped against joint_states and IMU samples
+in the bag) and the non-finite commands the simulator rejected.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import tempfile
+from pathlib import Path
+
+from iauv_tools.bags.read import summarise
+from iauv_tools.environment import REPO
+
+IAUV = str(REPO / "scripts" / "iauv")
+FACTORS = (1.0, 0.5, 0.25)
+
+
+def run_mission(out: Path, factor: float) -> dict[str, float]:
+    config = out.with_suffix(".yaml")
+    config.write_text(f"parameters:\n  simulator: {{realtime_factor: {factor}}}\n")
+    command = [IAUV, "mission", "--stepping", "realtime", "--sensors", "noisy", "--speed", "0.25"]
+    subprocess.run([*command, "--config", str(config), "--out", str(out), "--quiet"], check=False)
+    outcome = json.loads((out / "mission.json").read_text())
+    timing = outcome["timing"]
+    ticks = max(1, timing["ticks"])
+    topics = summarise(out / "bag").topics
+    joint_states = topics["/iauv/joint_states"].count if "/iauv/joint_states" in topics else 0
+    imu = topics["/iauv/imu/data"].count if "/iauv/imu/data" in topics else 0
+    non_finite = sum(count for key, count in timing["rejected"].items() if "non-finite" in key)
+    return {
+        "completed": float(outcome["phase"] == "COMPLETED"),
+        "sim time [s]": outcome["sim_time"],
+        "ticks answered in time [%]": 100.0 * timing["ticks_answered_in_time"] / ticks,
+        "unanswered ticks": float(timing["unanswered_ticks"]),
+        "command age p99 [ms]": timing["command_age_ms"]["p99"],
+        "command latency p99 [ms]": timing["command_latency_ms"]["p99"],
+        "joint_states lost by the recorder": float(timing["ticks"] - joint_states),
+        "IMU samples lost by the recorder (best effort)": float(timing["ticks"] - imu),
+        "non-finite commands rejected": float(non_finite),
+    }
+
+
+def run() -> dict[str, float]:
+    figures: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for factor in FACTORS:
+            for name, value in run_mission(Path(folder) / f"factor-{factor:g}", factor).items():
+                figures[f"realtime x{factor:g}: {name}"] = value
+    return figures
