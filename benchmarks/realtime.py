@@ -13,11 +13,15 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from iauv_tools.bags.read import summarise
+from iauv_common.message_definitions import stack_typestore
+from iauv_common.parameter_files import package_defaults
+
+from iauv_tools.bags.read import iter_messages
 from iauv_tools.environment import REPO
 
 IAUV = str(REPO / "scripts" / "iauv")
 FACTORS = (1.0, 0.5, 0.25)
+PERIOD_NS = round(package_defaults("iauv_sim", "scenario")["control_period"] * 1e9)
 
 
 def run_mission(out: Path, factor: float) -> dict[str, float]:
@@ -28,9 +32,7 @@ def run_mission(out: Path, factor: float) -> dict[str, float]:
     outcome = json.loads((out / "mission.json").read_text())
     timing = outcome["timing"]
     ticks = max(1, timing["ticks"])
-    topics = summarise(out / "bag").topics
-    joint_states = topics["/iauv/joint_states"].count if "/iauv/joint_states" in topics else 0
-    imu = topics["/iauv/imu/data"].count if "/iauv/imu/data" in topics else 0
+    lost = missing_ticks(out / "bag", ("/iauv/joint_states", "/iauv/imu/data"))
     non_finite = sum(count for key, count in timing["rejected"].items() if "non-finite" in key)
     return {
         "completed": float(outcome["phase"] == "COMPLETED"),
@@ -39,10 +41,20 @@ def run_mission(out: Path, factor: float) -> dict[str, float]:
         "unanswered ticks": float(timing["unanswered_ticks"]),
         "command age p99 [ms]": timing["command_age_ms"]["p99"],
         "command latency p99 [ms]": timing["command_latency_ms"]["p99"],
-        "joint_states lost by the recorder": float(timing["ticks"] - joint_states),
-        "IMU samples lost by the recorder (best effort)": float(timing["ticks"] - imu),
+        "joint_states lost by the recorder": float(lost["/iauv/joint_states"]),
+        "IMU samples lost by the recorder (best effort)": float(lost["/iauv/imu/data"]),
         "non-finite commands rejected": float(non_finite),
     }
+
+
+def missing_ticks(bag: Path, topics: tuple[str, ...]) -> dict[str, int]:
+    """Per topic published at every tick: the ticks from t = 0 to its last recorded one that the bag lacks."""
+    store = stack_typestore()
+    stamps: dict[str, set[int]] = {topic: set() for topic in topics}
+    for message in iter_messages(bag, set(topics)):
+        header = store.deserialize_cdr(message.data, message.msgtype).header
+        stamps[message.topic].add(header.stamp.sec * 10**9 + header.stamp.nanosec)
+    return {topic: (max(s) // PERIOD_NS + 1 - len(s)) if s else 0 for topic, s in stamps.items()}
 
 
 def run() -> dict[str, float]:
