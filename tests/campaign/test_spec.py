@@ -4,12 +4,16 @@
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import pytest
+import yaml
 from iauv_common.parameter_files import package_defaults
 from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.spec import expand, load_spec
+from iauv_tools.environment import REPO
 
 DEFAULTS = package_defaults("iauv_sim", "scenario") | package_defaults("iauv_sim", "iauv")
 PAPER = {"name": "paper", "grid": {"speed": [0.1, 0.2, 0.25], "sensors": ["ideal", "noisy"], "seed": [1, 2, 3, 4]}}
@@ -83,3 +87,11 @@ def test_a_bad_spec_gives_one_line_naming_the_key(spec: dict, message: str) -> N
     with pytest.raises(ConfigurationError) as raised:
         expand(load_spec(spec, "bad.yaml"), DEFAULTS)
     assert any(message in p for p in raised.value.problems), raised.value.problems
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "campaigns").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_campaign_is_valid_and_says_how_many_runs(path: Path) -> None:
+    runs = expand(load_spec(yaml.safe_load(path.read_text()), path.name), DEFAULTS)
+    assert runs and len({r.run_id for r in runs}) == len(runs)
+    stated = re.search(r"(\d+) missions", path.read_text())
+    assert stated is None or int(stated.group(1)) == len(runs), f"{path.name} says {stated.group(0)}"
