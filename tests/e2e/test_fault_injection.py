@@ -4,12 +4,14 @@ the vehicle controller killed (SIGKILL). The mission ends in one final phase, th
 reason; the simulator counted the foreign commands and saw the second publisher, the silent thrusters
 went to their safe state, and every result file is there and readable. A disk too small for the
 mission's bag is refused before anything starts; a disk that fills while the mission runs (a small
-tmpfs of its own, in a mount namespace) ends it in a clean abort with its results written."""
+tmpfs of its own in a mount namespace, or a file size limit where mounting is not allowed) ends it in a
+clean abort with its results written."""
 
 from __future__ import annotations
 
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -101,25 +103,36 @@ def test_a_disk_too_small_for_the_bag_is_refused_before_anything_starts(tmp_path
 
 
 def can_mount_a_file_system() -> bool:
+    if shutil.which("unshare") is None:
+        return False
     probe = subprocess.run(["unshare", "--mount", "mount", "-t", "tmpfs", "tmpfs", "/mnt"], capture_output=True)
-    return shutil.which("unshare") is not None and probe.returncode == 0
+    return probe.returncode == 0
 
 
-@pytest.mark.skipif(not can_mount_a_file_system(), reason="needs root to mount a tmpfs in a mount namespace")
+def limit_file_size() -> None:
+    """In the mission's process, inherited by its nodes: no file grows past 40 MB (EFBIG; Python ignores
+    SIGXFSZ), which the bag reaches within seconds and no other file does."""
+    resource.setrlimit(resource.RLIMIT_FSIZE, (40 * 1024 * 1024, resource.RLIM_INFINITY))
+
+
 def test_a_disk_that_fills_during_the_mission_ends_it_in_a_clean_abort(tmp_path: Path) -> None:
-    disk, copy = tmp_path / "disk", tmp_path / "copy"
-    disk.mkdir()
+    """A 40 MB tmpfs of its own (in a mount namespace, as root), else a 40 MB file size limit."""
     config = tmp_path / "small-bag.yaml"
     config.write_text("mission: {bag_rate: 0.1}\n")  # passes the free-space check; the bag needs ~10 MB/s
+    disk = tmp_path / "disk"
+    disk.mkdir()
     out = disk / "out"
-    # The tmpfs lives in the namespace of this shell only: the results are copied out before it ends.
-    script = (
-        f'mount -t tmpfs -o size=40m tmpfs "{disk}" || exit 99; '
-        f'"{IAUV}" mission --quiet --seed 3 --config "{config}" --out "{out}"; code=$?; '
-        f'cp -a "{out}" "{copy}"; exit $code'
-    )
+    mission = [IAUV, "mission", "--quiet", "--seed", "3", "--config", str(config), "--out", str(out)]
     try:
-        result = subprocess.run(["unshare", "--mount", "sh", "-c", script], capture_output=True, text=True, timeout=600)
+        if can_mount_a_file_system():
+            copy = tmp_path / "copy"  # the tmpfs lives in the namespace of this shell only
+            script = f'mount -t tmpfs -o size=40m tmpfs "{disk}" || exit 99; "$@"; code=$?; cp -a "{out}" "{copy}"; '
+            script += "exit $code"
+            command = ["unshare", "--mount", "sh", "-c", script, "sh", *mission]
+            result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+        else:
+            copy = out
+            result = subprocess.run(mission, capture_output=True, text=True, timeout=600, preexec_fn=limit_file_size)
         left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
     finally:
         kill_leftovers(out)
@@ -127,7 +140,7 @@ def test_a_disk_that_fills_during_the_mission_ends_it_in_a_clean_abort(tmp_path:
     assert not left, f"left behind: {left}"
     assert "Traceback" not in result.stderr, result.stderr[-3000:]
     outcome = json.loads((copy / "mission.json").read_text())
-    assert outcome["phase"] == "ABORTED" and "the disk filled up" in outcome["reason"], outcome
+    assert outcome["phase"] == "ABORTED" and "no room left for the bag" in outcome["reason"], outcome
     assert outcome["sim_time"] > 0.5, outcome  # it filled while running, not at the start
     assert not (copy / ".results-reserve").exists()
     metrics = json.loads((copy / "metrics.json").read_text())

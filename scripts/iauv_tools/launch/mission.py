@@ -56,7 +56,7 @@ from iauv_tools.live.port import port_problem
 RECORDER = "/iauv_tools/recorder"
 # Room kept for mission.json, metrics.json and the figures (under 1 MB in a mission) should the bag fill the disk.
 RESULTS_RESERVE_BYTES = 8 * 1024 * 1024
-DISK_FULL_FAILURE = "the disk filled up; the bag keeps what was flushed until then"
+DISK_FULL_FAILURE = "no room left for the bag (a full disk, a quota or a file size limit); it keeps what was flushed"
 # The stack's nodes: (package, executable, class); the sequencer last.
 STACK = [
     ("iauv_perception", "navigation", "iauv_perception.navigation_node:Navigation"),
