@@ -2,7 +2,8 @@
 
 Throughput: the source publishes its simulator-like traffic (640x480 rgb8 images at 10 Hz of its sim
 time, IMU and joint states at 100 Hz, ...) as fast as the speed factor asks; the recorder's figures are
-what reached the bag per wall second while the source ran, and whether anything was lost.
+what reached the bag per wall second while the source ran, and whether anything was lost; its CPU per MB
+(a recorder idle for as long subtracted) beside mcap.Writer's writing the same messages in one process.
 Replay timing: a recorded bag is replayed at rate 1 while a subscriber process notes when each IMU
 message arrives; the figure is the deviation of each received inter-message time from the recorded one
 (log times), p50, p99 and max.
@@ -11,6 +12,7 @@ message arrives; the figure is the deviation of each received inter-message time
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -19,6 +21,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from mcap.writer import CompressionType, Writer
 
 from iauv_tools.bags.read import iter_messages, summarise
 from iauv_tools.environment import REPO
@@ -28,12 +31,9 @@ SPEED = 4.0  # source sim seconds per wall second: 40 images/s, 37 MB/s offered
 DURATION = 20.0  # [s] of source sim time
 
 
-def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float]:
-    recorder = subprocess.Popen(
-        [IAUV, "record", "--all", "--use-sim-time", "-o", str(bag)],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float, float]:
+    """The source's published counts, the wall time of the run and the recorder's CPU time [s]."""
+    recorder = start_recorder(bag)
     start = time.monotonic()
     source = subprocess.run(
         [sys.executable, "-m", "tests.support.bag_source", "--duration", str(duration), "--speed", str(speed)],
@@ -42,9 +42,45 @@ def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], fl
         text=True,
         timeout=600,
     )
+    return json.loads(source.stdout.strip().splitlines()[-1]), time.monotonic() - start, stop_and_measure(recorder)
+
+
+def stop_and_measure(recorder: subprocess.Popen) -> float:
+    """SIGINT, then the CPU time [s] of the recorder and of what it waited for."""
     recorder.send_signal(signal.SIGINT)
-    recorder.wait(60)
-    return json.loads(source.stdout.strip().splitlines()[-1]), time.monotonic() - start
+    _, status, usage = os.wait4(recorder.pid, 0)
+    recorder.returncode = os.waitstatus_to_exitcode(status)
+    return usage.ru_utime + usage.ru_stime
+
+
+def start_recorder(bag: Path) -> subprocess.Popen:
+    command = [IAUV, "record", "--all", "--use-sim-time", "-o", str(bag)]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def idle_recorder_cpu(bag: Path) -> float:
+    """CPU time [s] of a recorder that starts, records nothing as long as a recording lasts, and stops."""
+    recorder = start_recorder(bag)
+    time.sleep(3.0 + DURATION / SPEED)
+    return stop_and_measure(recorder)
+
+
+def mcap_writer_cpu(bag: Path, target: Path) -> float:
+    """CPU time [s] of mcap.Writer writing the bag's messages again in one process (chunked, CRCs, no
+    compression, as the recorder writes), the messages already in memory."""
+    messages = list(iter_messages(bag))
+    started = time.process_time()
+    with open(target, "wb") as stream:
+        writer = Writer(stream, compression=CompressionType.NONE)
+        writer.start(profile="ros2", library="bench")
+        channels: dict[str, int] = {}
+        for m in messages:
+            if m.topic not in channels:
+                schema = writer.register_schema(name=m.msgtype, encoding="ros2msg", data=b"")
+                channels[m.topic] = writer.register_channel(topic=m.topic, message_encoding="cdr", schema_id=schema)
+            writer.add_message(channels[m.topic], m.log_time_ns, m.data, m.log_time_ns)
+        writer.finish()
+    return time.process_time() - started
 
 
 RECEIVER = """
@@ -91,7 +127,7 @@ def replay_timing(bag: Path) -> dict[str, float]:
 def run() -> dict[str, float]:
     with tempfile.TemporaryDirectory() as directory:
         bag = Path(directory) / "throughput"
-        published, wall = record(bag, DURATION, SPEED)
+        published, wall, recorder_cpu = record(bag, DURATION, SPEED)
         summary = summarise(bag)
         recorded = {name: t.count for name, t in summary.topics.items()}
         size = sum(p.stat().st_size for p in summary.files)
@@ -102,6 +138,13 @@ def run() -> dict[str, float]:
             "record: messages written [msg/s]": sum(recorded.values()) / source_wall,
             "record: messages lost [-]": float(lost),
             "record: wall time of the whole run incl. start-up [s]": wall,
+        }
+        writer_cpu = mcap_writer_cpu(bag, Path(directory) / "again.mcap")
+        recording_cpu = recorder_cpu - idle_recorder_cpu(Path(directory) / "idle")
+        figures |= {
+            "record: recorder CPU per MB, its idle start-up subtracted [ms/MB]": 1e3 * recording_cpu / (size / 1e6),
+            "record: mcap.Writer CPU per MB, the same messages in one process [ms/MB]": 1e3 * writer_cpu / (size / 1e6),
+            "record: recorder / mcap.Writer CPU [-]": recording_cpu / writer_cpu,
         }
         slow = Path(directory) / "timing"
         record(slow, 10.0, 1.0)
