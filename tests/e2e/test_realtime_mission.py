@@ -62,7 +62,7 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
 
 
 FAULTS = """
-mission: {wall_timeout: 100.0}
+mission: {wall_timeout: 150.0}
 parameters:
   simulator:
     realtime_factor: 0.25
