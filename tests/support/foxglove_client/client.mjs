@@ -51,15 +51,31 @@ function connect() {
   const client = new FoxgloveClient({ ws: new WebSocket(url, subprotocols) });
   client.on("error", () => {});
   client.on("close", () => setTimeout(connect, 200)); // not up yet: try again
-  client.on("advertise", (channels) => {
-    for (const channel of channels) {
-      if (!topics.includes(channel.topic)) continue;
-      const reader = new MessageReader(parse(channel.schema, { ros2: true }));
-      subscriptions.set(client.subscribe(channel.id), { channel, reader });
+  const advertised = new Map(); // channel id -> [channel, subscription id]
+  const heard = new Set(); // channel ids a message came on
+  const subscribe = (channel) => {
+    const reader = new MessageReader(parse(channel.schema, { ros2: true }));
+    const id = client.subscribe(channel.id);
+    subscriptions.set(id, { channel, reader });
+    advertised.set(channel.id, [channel, id]);
+  };
+  client.on("advertise", (channels) => channels.filter((c) => topics.includes(c.topic)).forEach(subscribe));
+  // foxglove-sdk 0.30.3 once answered a subscription that followed its channel's advertisement at once with
+  // "unknown channel" (a loaded machine): a channel that stays silent for 3 s is subscribed to again.
+  const retry = setInterval(() => {
+    for (const [channel, id] of advertised.values()) {
+      if (heard.has(channel.id)) continue;
+      client.unsubscribe(id);
+      subscriptions.delete(id);
+      subscribe(channel);
     }
-  });
+  }, 3000);
+  client.on("close", () => clearInterval(retry));
   client.on("message", ({ subscriptionId, data }) => {
-    const { channel, reader } = subscriptions.get(subscriptionId);
+    const subscription = subscriptions.get(subscriptionId);
+    if (subscription === undefined) return; // a subscription given up on, still delivering
+    const { channel, reader } = subscription;
+    heard.add(channel.id);
     const message = reader.readMessage(data);
     const line = { topic: channel.topic, schema: channel.schemaName, encoding: channel.encoding };
     console.log(JSON.stringify({ ...line, ...summary(channel.topic, message) }));
