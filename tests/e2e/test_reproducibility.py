@@ -8,7 +8,11 @@ Compared: every recorded topic but the ones that carry wall-clock values by desi
 readiness stamps, simulator/info's session, rosout) and the planner's `planning_time` field, the wall
 time it took, each message in canonical CDR (deserialised and serialised again: the middleware leaves
 its alignment padding uninitialised, so the raw bytes of equal messages can differ there). The missions
-end at different wall instants, so the runs are compared over the ticks both recorded.
+end at different wall instants, so the runs are compared over the ticks both recorded. The simulator's
+best-effort sensor topics (contract: qos_profile_sensor_data) are compared by stamp: a loaded recorder may
+miss a sample of them (a 300 kB camera frame and its camera_info, once in a fresh-clone run), which is the
+transport's loss, not the run's; every stamp both bags hold must carry the same message, and at most 2% may
+be missing. Reliable topics (the tick, ground truth, every stack output) are compared in sequence.
 """
 
 from __future__ import annotations
@@ -44,9 +48,11 @@ def run(out: Path, config: Path) -> None:
     assert (out / "mission.json").is_file(), result.stderr[-3000:]
 
 
-def recorded(bag: Path) -> dict[str, list[bytes]]:
+def recorded(bag: Path) -> tuple[dict[str, list[bytes]], dict[str, dict[int, bytes]]]:
+    """Reliable topics' messages in order, and best-effort ones by header stamp [ns]."""
     store = stack_typestore()
     messages: dict[str, list[bytes]] = defaultdict(list)
+    stamped: dict[str, dict[int, bytes]] = defaultdict(dict)
     for m in iter_messages(bag, None):
         if any(t in m.topic for t in WALL_CLOCK_TOPICS):
             continue
@@ -56,8 +62,12 @@ def recorded(bag: Path) -> dict[str, list[bytes]]:
         topic = m.topic
         if topic == "/tf":  # two publishers (simulator, navigation) whose messages interleave as they come
             topic = f"/tf from {message.transforms[0].header.frame_id} to {message.transforms[0].child_frame_id}"
-        messages[topic].append(store.serialize_cdr(message, m.msgtype))
-    return messages
+        data = store.serialize_cdr(message, m.msgtype)
+        if "reliability: best_effort" in m.offered_qos and "reliability: reliable" not in m.offered_qos:
+            stamped[topic][message.header.stamp.sec * 10**9 + message.header.stamp.nanosec] = data
+        else:
+            messages[topic].append(data)
+    return messages, stamped
 
 
 def burn(seconds: float) -> None:
@@ -81,8 +91,19 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
         for burner in burners:
             burner.terminate()
             burner.join()
-    first, second = recorded(tmp_path / "first" / "bag"), recorded(tmp_path / "second" / "bag")
-    assert set(first) == set(second)
+    (first, first_stamped), (second, second_stamped) = (
+        recorded(tmp_path / "first" / "bag"),
+        recorded(tmp_path / "second" / "bag"),
+    )
+    assert set(first) == set(second) and set(first_stamped) == set(second_stamped)
+    assert "/iauv/camera/image_raw" in first_stamped  # the sensor topics are compared, by stamp
+    for topic in sorted(first_stamped):
+        a, b = first_stamped[topic], second_stamped[topic]
+        until = min(max(a), max(b))  # the runs end at different ticks
+        a, b = {t: d for t, d in a.items() if t <= until}, {t: d for t, d in b.items() if t <= until}
+        assert len(set(a) ^ set(b)) <= 0.02 * max(len(a), len(b)), f"{topic}: {len(set(a) ^ set(b))} samples missing"
+        differing = sorted(t for t in set(a) & set(b) if a[t] != b[t])
+        assert not differing, f"{topic}: the message of stamp {differing[0]} differs"
     assert len(first["/iauv/joint_states"]) > 500 and len(first["/iauv/perception/object_pose"]) > 10
     for topic in sorted(first):
         common = min(len(first[topic]), len(second[topic]))
