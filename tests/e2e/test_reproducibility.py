@@ -17,6 +17,7 @@ be missing. Reliable topics (the tick, ground truth, every stack output) are com
 
 from __future__ import annotations
 
+import json
 import multiprocessing
 import subprocess
 from collections import defaultdict
@@ -24,6 +25,7 @@ from pathlib import Path
 
 import pytest
 from iauv_common.message_definitions import stack_typestore
+from iauv_common.parameter_files import package_defaults
 
 from iauv_tools.bags.read import iter_messages
 from tests.support.missions import IAUV
@@ -36,6 +38,7 @@ parameters:
 """
 WALL_CLOCK_TOPICS = ("diagnostics", "stack/node_ready", "stack/ready", "simulator/info", "/rosout")
 PLANS = ("/iauv/grasp/plan", "/iauv/grasp/plan_object")
+TICK = package_defaults("iauv_sim", "scenario")["control_period"]  # [s]
 
 
 def run(out: Path, config: Path) -> None:
@@ -105,8 +108,16 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
         differing = sorted(t for t in set(a) & set(b) if a[t] != b[t])
         assert not differing, f"{topic}: the message of stamp {differing[0]} differs"
     assert len(first["/iauv/joint_states"]) > 500 and len(first["/iauv/perception/object_pose"]) > 10
+    # Both ended alike (phases and their sim times), and both bags hold the run until its end: how many ticks
+    # follow it while the nodes stop is the machine's business, so the rest is compared over what both hold.
+    endings = [
+        json.loads((tmp_path / name / "mission.json").read_text())["transitions"] for name in ("first", "second")
+    ]
+    assert endings[0] == endings[1]
+    end_ticks = round(endings[0][-1]["time"] / TICK)
+    assert min(len(first["/iauv/joint_states"]), len(second["/iauv/joint_states"])) > end_ticks
     for topic in sorted(first):
         common = min(len(first[topic]), len(second[topic]))
-        assert common >= 0.9 * max(len(first[topic]), len(second[topic])), topic
+        assert common > 0 or not max(len(first[topic]), len(second[topic])), topic
         differing = [k for k in range(common) if first[topic][k] != second[topic][k]]
         assert not differing, f"{topic}: message {differing[0]} of {common} differs"
