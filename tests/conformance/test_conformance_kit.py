@@ -21,6 +21,15 @@ IAUV = str(REPO / "scripts" / "iauv")
 NAMESPACE = ["--ros-args", "-r", "__ns:=/iauv"]
 
 
+def stop_process(process: subprocess.Popen) -> None:
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(30)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+
+
 def conformance(simulator: list[str], *options: str) -> subprocess.CompletedProcess[str]:
     """Start `simulator`, run the kit against it, stop it."""
     process = subprocess.Popen(simulator, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -29,12 +38,7 @@ def conformance(simulator: list[str], *options: str) -> subprocess.CompletedProc
             [IAUV, "conformance", "--duration", "4", *options], capture_output=True, text=True, timeout=300
         )
     finally:
-        process.send_signal(signal.SIGINT)
-        try:
-            process.wait(30)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
+        stop_process(process)
 
 
 def ours(*parameters: str) -> list[str]:
@@ -68,15 +72,6 @@ def test_a_broken_simulator_fails_and_the_report_names_the_item(simulator: list[
     assert result.returncode == 1, result.stdout + result.stderr
     failed = [line for line in result.stdout.splitlines() if line.startswith("FAIL")]
     assert any(item in line for line in failed), result.stdout
-
-
-def stop_process(process: subprocess.Popen) -> None:
-    process.send_signal(signal.SIGINT)
-    try:
-        process.wait(30)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
 
 
 def test_a_simulator_restarted_while_the_kit_runs_passes_the_restart_items(tmp_path: Path) -> None:
