@@ -19,6 +19,7 @@ from iauv_mission.phases import Observation, PhaseMachine, hand_measures
 from iauv_control.arm_reference import ArmReference
 from iauv_control.clik import Clik
 from iauv_control.grasp_targets import grasp_geometry
+from iauv_control.palm_correction import PalmCorrection
 from iauv_control.trajectory import SpeedProfile
 from iauv_perception.grasp_planner import plan_grasp
 from iauv_perception.surfaces import cylinder
@@ -63,7 +64,8 @@ def rehearse(
         grip_delay = g.close_delay + g.close_time + g.squeeze_time
     robot = robot_model()
     motion = config.arm.motion()
-    reference = ArmReference(robot, Clik(robot, config.arm.clik_gains(), "palm"), motion, period)
+    correction = PalmCorrection(config.arm.palm_correction(), period)
+    reference = ArmReference(robot, Clik(robot, config.arm.clik_gains(), "palm"), motion, period, correction)
     obj = object_model()
     surface = cylinder(obj.radius, obj.length)
     settings = planner()

@@ -88,6 +88,12 @@
       joint_inertia_floor: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3]
       joint_integral_limit: 30.0  # [N m]
       armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
+      # Beyond the paper: the measured palm's position error integrated into the CLIK's goal
+      # (iauv_control.palm_correction). The joint PIDs leave the palm ~1 cm from its reference while it
+      # follows the object past the vehicle, and the hand closed that far off the object's axis. A time
+      # constant of 0.5 s, well below the joints' 1.5 Hz; up to 5 cm.
+      palm_correction_gain: 2.0   # [1/s]
+      palm_correction_limit: 0.05 # [m]
       # Trajectories (eqs 21-23): durations of the blends towards each phase's goal [s]
       tracking_time: 3.0
       positioning_time: 3.0

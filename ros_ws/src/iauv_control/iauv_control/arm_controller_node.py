@@ -25,6 +25,7 @@ from iauv_control.config import ControlParameters
 from iauv_control.grasp_targets import GraspGeometry, grasp_geometry
 from iauv_control.joint_control import JointPid
 from iauv_control.object_track import ObjectTrack
+from iauv_control.palm_correction import PalmCorrection
 from iauv_msgs.msg import ArmState
 
 
@@ -50,7 +51,13 @@ class ArmControllerNode(TickedNode):
     def on_robot(self, robot: RobotModel) -> None:
         a = self.config.arm
         self.pid = JointPid(a.joint_gains(), robot.arm_effort_limit, self.period)
-        self.reference = ArmReference(robot, Clik(robot, a.clik_gains(), contract.PALM), a.motion(), self.period)
+        self.reference = ArmReference(
+            robot,
+            Clik(robot, a.clik_gains(), contract.PALM),
+            a.motion(),
+            self.period,
+            PalmCorrection(a.palm_correction(), self.period),
+        )
         self.grasp = None
 
     def on_plan(self, contacts: tuple[np.ndarray, np.ndarray]) -> None:

@@ -17,7 +17,9 @@ about its axis, turns with the hand).
   COMPLETED          hold; ABORTED: back to rest (joint space)
 
 Goals tied to the object move with the vehicle (the object rests in world), and their motion is fed
-forward. Poses are in arm_base (D-H frame <0>) unless named otherwise.
+forward. From the grasp on, the CLIK's goal is the palm's reference moved by the integral of the
+measured palm's error (iauv_control.palm_correction), which the joint PIDs' lag would otherwise leave
+there. Poses are in arm_base (D-H frame <0>) unless named otherwise.
 """
 
 from __future__ import annotations
@@ -33,10 +35,15 @@ from numpy.typing import NDArray
 from iauv_control.clik import Clik
 from iauv_control.grasp_targets import GraspGeometry, raised, turn_about_z, turn_for_palm
 from iauv_control.object_track import relative_twist_of_fixed_point
+from iauv_control.palm_correction import PalmCorrection
 from iauv_control.trajectory import PoseTrajectory, blend
 
 Array = NDArray[np.float64]
 JOINT_SPACE = (Phase.IDLE, Phase.NAVIGATION, Phase.ABORTED)
+# Phases whose palm follows a goal at rest in the object's frame or holds it: the joints' lag there is
+# steady and the correction takes it up; while tracking and positioning the hand sweeps across the
+# workspace and the lag of each acceleration, integrated, would overshoot once the motion stops.
+CORRECTED = (Phase.GRASPING, Phase.LIFTING, Phase.COMPLETED)
 
 
 @dataclass(frozen=True)
@@ -76,8 +83,11 @@ def looking_along(axis: Array, current: Array) -> Array:
 class ArmReference:
     """Phase by phase, the palm's goal, the blended trajectory towards it and the CLIK's joint references."""
 
-    def __init__(self, robot: RobotModel, clik: Clik, motion: ArmMotion, period: float) -> None:
+    def __init__(
+        self, robot: RobotModel, clik: Clik, motion: ArmMotion, period: float, correction: PalmCorrection
+    ) -> None:
         self.robot, self.clik, self.motion, self.period = robot, clik, motion, period
+        self.correction = correction
         self.q_ref: Array | None = None
         self.qdot_ref = np.zeros(7)
         self.palm_twist = np.zeros(6)
@@ -140,15 +150,16 @@ class ArmReference:
         world_from_base: pin.SE3,
         base_twist: Array,
         world_from_object: pin.SE3,
+        palm: pin.SE3,
     ) -> pin.SE3:
         """The palm's reference (arm_base) on the trajectory towards `goal`, a pose fixed in its frame
-        (the object's or arm_base); sets palm_twist. The blend of eqs 21-23 runs in the goal's frame, so
-        that a goal on the object is reached on time however fast the vehicle passes it (blending
+        (the object's or arm_base), starting a new blend from `palm` (the current reference) when
+        `retarget` gives its duration; sets palm_twist. The blend of eqs 21-23 runs in the goal's frame,
+        so that a goal on the object is reached on time however fast the vehicle passes it (blending
         towards a goal that moves in arm_base would lag behind it by the distance it moved)."""
         placement, omega, origin_velocity = self.frame(in_object, world_from_base, base_twist, world_from_object)
         origin = placement.translation
         if retarget is not None:
-            palm = self.robot.placement(self.q_ref, "palm")
             relative = np.concatenate(
                 [
                     self.palm_twist[:3] - self.point_velocity(palm.translation, origin, omega, origin_velocity),
@@ -266,17 +277,29 @@ class ArmReference:
         if phase in JOINT_SPACE or world_from_object is None or grasp is None:
             self.joint_space(now, phase, phase_start, q_measured)
             self.palm_twist = np.zeros(6)
+            self.correction.reset()
             flange, flange_twist = self.robot.placement(self.q_ref, "arm_flange"), np.zeros(6)
         else:
             if self.trajectory is None:  # the first period in Cartesian space starts a blend
                 self.handled = None
-            palm = self.robot.placement(self.q_ref, "palm")
+            # The reference's own palm: the CLIK's configuration without the correction it carries.
+            corrected = self.robot.placement(self.q_ref, "palm")
+            palm = pin.SE3(corrected.rotation, corrected.translation - self.correction.offset)
             goal, in_object, retarget = self.goal(
                 now, phase, phase_start, world_from_base, base_twist, palm, world_from_object, grasp
             )
-            palm_ref = self.follow(now, goal, in_object, retarget, world_from_base, base_twist, world_from_object)
+            palm_ref = self.follow(now, goal, in_object, retarget, world_from_base, base_twist, world_from_object, palm)
+            if phase in CORRECTED:  # the joints' lag only: the CLIK's own error is its business (eq 30)
+                self.correction.update(palm.translation, self.robot.placement(q_measured, "palm").translation)
+            else:
+                self.correction.reset()
+            offset = self.correction.offset
             self.q_ref, self.qdot_ref, _, _ = self.clik.step(
-                self.q_ref, palm_ref, self.palm_twist, self.period, self.free_axis(phase, world_from_base, palm_ref)
+                self.q_ref,
+                pin.SE3(palm_ref.rotation, palm_ref.translation + offset),
+                self.palm_twist,
+                self.period,
+                self.free_axis(phase, world_from_base, palm_ref),
             )
             flange = palm_ref * self.robot.flange_to_palm.inverse()
             lever = flange.translation - palm_ref.translation

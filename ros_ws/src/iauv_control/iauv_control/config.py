@@ -21,6 +21,7 @@ from iauv_control.clik import ClikGains
 from iauv_control.finger_control import FingerGains
 from iauv_control.gripper_reference import GripperMotion
 from iauv_control.joint_control import JointPidGains
+from iauv_control.palm_correction import PalmCorrectionGains
 from iauv_control.pid import PidGains
 from iauv_control.thruster_allocation import ThrusterAllocation
 from iauv_control.vehicle_control import RestoringForces
@@ -106,6 +107,10 @@ class Arm(Schema):
     joint_inertia_floor: Vector7 = field("least inertia the gains assume, per joint", "kg m^2")
     joint_integral_limit: float = field("torque the integral may hold", "N m", ge=0.0)
     armature: float = field("the drives' reflected rotor inertia (not in the URDF)", "kg m^2", ge=0.0)
+    palm_correction_gain: float = field(
+        "integral gain on the measured palm's position error, added to the CLIK's goal (0: off)", "1/s", ge=0.0
+    )
+    palm_correction_limit: float = field("the largest correction of the CLIK's goal", "m", ge=0.0)
     tracking_time: float = field("blend towards the watch point (eqs 21-23)", "s", gt=0.0)
     positioning_time: float = field("the shortest positioning blend", "s", gt=0.0)
     descend_time: float = field("blend down onto the grasp", "s", gt=0.0)
@@ -144,6 +149,9 @@ class Arm(Schema):
             self.max_joint_speed,
             self.joint_limit_gain,
         )
+
+    def palm_correction(self) -> PalmCorrectionGains:
+        return PalmCorrectionGains(self.palm_correction_gain, self.palm_correction_limit)
 
     def joint_gains(self) -> JointPidGains:
         """JointPidGains (eq 32)."""
