@@ -8,13 +8,17 @@ from __future__ import annotations
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from iauv_common import contract
+from iauv_common.ros.qos import RELIABLE
+from rosgraph_msgs.msg import Clock
 
 from iauv_tools.conformance.checks import Item, Observations, judge
 from iauv_tools.environment import REPO
+from tests.support.ros_harness import Recorder, harness, wait_for
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
 IAUV = str(REPO / "scripts" / "iauv")
@@ -74,6 +78,19 @@ def test_a_broken_simulator_fails_and_the_report_names_the_item(simulator: list[
     assert any(item in line for line in failed), result.stdout
 
 
+def rejected(watcher: Recorder) -> int:
+    """The simulator's count of rejected commands on its newest diagnostics."""
+    messages = watcher.get(contract.DIAGNOSTICS)
+    if not messages:
+        return 0
+    return sum(int(v.value) for status in messages[-1].status for v in status.values if v.key.startswith("rejected "))
+
+
+def sim_seconds(watcher: Recorder) -> float:
+    clocks = watcher.get(contract.CLOCK)
+    return clocks[-1].clock.sec + clocks[-1].clock.nanosec * 1e-9 if clocks else 0.0
+
+
 def test_a_simulator_restarted_while_the_kit_runs_passes_the_restart_items(tmp_path: Path) -> None:
     """Our simulator stopped and started again mid-run: sim time goes back to 0, a new session, the
     handshake again, ticks answered after it."""
@@ -81,17 +98,25 @@ def test_a_simulator_restarted_while_the_kit_runs_passes_the_restart_items(tmp_p
     with open(first_log, "w") as log:
         first = subprocess.Popen(ours(), stdout=log, stderr=subprocess.STDOUT)
     kit = subprocess.Popen(
-        [IAUV, "conformance", "--duration", "25", "--stepping", "lockstep", "--expect-restart"],
+        [IAUV, "conformance", "--duration", "40", "--stepping", "lockstep", "--expect-restart"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
     second = None
     try:
-        deadline = time.monotonic() + 120
-        while "first tick: stepping" not in first_log.read_text() and time.monotonic() < deadline:
-            time.sleep(0.2)
-        time.sleep(2.0)  # some ticks, the delayed one and the non-finite command among them
+        # The first world runs until the kit has what it judges before the restart: its non-finite
+        # command counted on diagnostics, and 3 s of sim time for the rates (a fixed wall-clock wait
+        # was too short on a loaded machine).
+        with harness() as h:
+            watcher = h.add(
+                Recorder(
+                    h.context, {contract.DIAGNOSTICS: (DiagnosticArray, RELIABLE), contract.CLOCK: (Clock, RELIABLE)}
+                )
+            )
+            assert wait_for(lambda: rejected(watcher) > 0 and sim_seconds(watcher) >= 3.0, timeout=180), (
+                first_log.read_text()[-3000:]
+            )
         stop_process(first)
         second = subprocess.Popen(ours(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         output, errors = kit.communicate(timeout=300)
