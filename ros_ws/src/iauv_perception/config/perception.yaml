@@ -4,8 +4,13 @@
   ros__parameters:
     detector:
       hue_tolerance: 8            # OpenCV hue units: half the gap between the markers' hues (22)
-      minimum_saturation: 120
-      minimum_value: 60
+      # A marker is a vivid disk: saturation 255 and value 235 when close, and still above 0.9 and 107
+      # at 2 m in clear coastal water (the attenuated red, the darkest). The water itself is saturated
+      # (0.8 for the simulator's [20, 70, 100]) but dark (value <= 100), and the sandy floor it tints is
+      # pale (saturation below 0.7 out to 5 m; beyond, the far floor spans the image's border, which no
+      # marker's blob may touch): at 120 and 60 both passed, and took a marker's hue over half the image.
+      minimum_saturation: 180
+      minimum_value: 105
       minimum_area: 4.0           # [px^2]
       minimum_markers: 4          # POSIT needs four non-coplanar points
       pixel_sigma_floor: 0.3      # [px] smallest image-point sigma for the pose covariance

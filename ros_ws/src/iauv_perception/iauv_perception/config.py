@@ -37,7 +37,7 @@ class NavigationParameters(Navigation):
 
 class Detector(Schema):
     hue_tolerance: int = field("a pixel belongs to a marker within this hue distance", "OpenCV hue", ge=0, le=89)
-    minimum_saturation: int = field("darker, greyer pixels are no marker", ge=0, le=255)
+    minimum_saturation: int = field("paler pixels are no marker", ge=0, le=255)
     minimum_value: int = field("darker pixels are no marker", ge=0, le=255)
     minimum_area: float = field("smaller blobs are no marker", "px^2", ge=0.0)
     minimum_markers: int = field("fewer markers give no pose (POSIT needs four non-coplanar)", ge=4)
