@@ -33,6 +33,14 @@ def test_wilson_interval_matches_the_textbook_values(successes: int, runs: int, 
     assert wilson_interval(successes, runs) == pytest.approx((low, high), abs=1e-4)
 
 
+def test_wilson_interval_always_holds_the_observed_rate() -> None:
+    """Every end on its side of successes / runs, exactly (the report draws the distances as error bars)."""
+    for runs in range(1, 301):
+        for successes in (0, 1, runs // 2, runs - 1, runs):
+            low, high = wilson_interval(successes, runs)
+            assert 0.0 <= low <= successes / runs <= high <= 1.0, (successes, runs)
+
+
 def test_cells_group_the_seeds_of_each_setting_and_abort_reasons_count_by_phase() -> None:
     rows = [row(0, 0.1, 1, True), row(1, 0.1, 2, True), row(2, 0.25, 1, True), row(3, 0.25, 2, False)]
     assert swept_variables(rows) == ["var_seed", "var_speed"]

@@ -28,7 +28,9 @@ def wilson_interval(successes: int, runs: int, z: float = Z95) -> tuple[float, f
     denominator = 1.0 + z * z / runs
     centre = (p + z * z / (2 * runs)) / denominator
     half = z * math.sqrt(p * (1.0 - p) / runs + z * z / (4 * runs * runs)) / denominator
-    return max(0.0, centre - half), min(1.0, centre + half)
+    # The interval holds p; rounding may leave an end a hair on the wrong side of it (at p = 1, n = 2
+    # the upper end came out below 1, and the report's error bars refused the negative length).
+    return min(max(0.0, centre - half), p), max(min(1.0, centre + half), p)
 
 
 def collect_rows(out: Path) -> list[dict[str, Any]]:
