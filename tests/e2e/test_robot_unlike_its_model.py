@@ -16,7 +16,7 @@ import pinocchio as pin
 import pytest
 from iauv_common.contract import PALM
 from iauv_common.robot_model import RobotModel
-from iauv_mission.report.series import load_series
+from iauv_mission.report.series import load_series, rotation_matrix
 
 from tests.support.missions import IAUV
 
@@ -38,14 +38,10 @@ def palm_offset_from_the_axis(out: Path, at: float) -> float:
     robot = RobotModel(series.robot_description)
     k = int(np.searchsorted(series.joint_time, at))
     q = robot.configuration(dict(zip(series.joint_names, series.joint_positions[k], strict=True)))
-
-    def pose(trajectory, time: float) -> pin.SE3:
-        i = int(np.searchsorted(trajectory.time, time))
-        x, y, z, w = trajectory.orientation[i]
-        return pin.SE3(pin.Quaternion(w, x, y, z).normalized().toRotationMatrix(), trajectory.position[i])
-
-    palm = pose(series.vehicle, series.joint_time[k]) * robot.placement_in_base(q, PALM)
-    in_object = pose(series.object, series.joint_time[k]).actInv(palm.translation)
+    when = series.joint_time[k : k + 1]
+    vehicle, obj = series.vehicle.at(when), series.object.at(when)
+    palm = pin.SE3(rotation_matrix(vehicle.orientation[0]), vehicle.position[0]) * robot.placement_in_base(q, PALM)
+    in_object = pin.SE3(rotation_matrix(obj.orientation[0]), obj.position[0]).actInv(palm.translation)
     return float(np.hypot(in_object[0], in_object[1]))
 
 

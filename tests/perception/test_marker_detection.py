@@ -5,7 +5,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from iauv_perception.marker_detection import DEFAULT_CONFIG, DetectorConfig, detect_markers, hue_lookup
+from iauv_perception.marker_detection import DEFAULT_CONFIG, detect_markers, hue_lookup
 from iauv_sim.sensors.camera import CameraRenderer
 from tests.support.camera_views import look_at, scene
 from tests.support.configuration import detector, object_model, simulator
@@ -53,11 +53,7 @@ def test_a_region_of_a_markers_hue_on_the_image_border_is_no_marker() -> None:
 
 
 def test_the_default_detector_is_the_one_the_node_is_configured_with() -> None:
-    shipped = detector()
-    assert (
-        DetectorConfig(shipped.hue_tolerance, shipped.minimum_saturation, shipped.minimum_value, shipped.minimum_area)
-        == DEFAULT_CONFIG
-    )
+    assert detector().detector_config() == DEFAULT_CONFIG
 
 
 def test_the_murky_waters_floor_and_water_are_no_markers() -> None:
@@ -69,13 +65,7 @@ def test_the_murky_waters_floor_and_water_are_no_markers() -> None:
     renderer = CameraRenderer(config, obj.markers)
     eye = 1.4 * np.array([np.cos(np.radians(50.0)), 0.0, np.sin(np.radians(50.0))])
     image = renderer.render(scene(obj, look_at(eye, np.zeros(3)), np.eye(4)), np.random.default_rng(1))
-    shipped = detector()
-    found = detect_markers(
-        image,
-        list(obj.markers.names),
-        list(obj.markers.hues),
-        DetectorConfig(shipped.hue_tolerance, shipped.minimum_saturation, shipped.minimum_value, shipped.minimum_area),
-    )
+    found = detect_markers(image, list(obj.markers.names), list(obj.markers.hues), detector().detector_config())
     assert len(found) >= 4
     assert all(m.area < 40.0 for m in found)  # a 5 mm disk at 1.4 m covers about 12 px^2
     centre = np.array([config.width / 2.0, config.height / 2.0])

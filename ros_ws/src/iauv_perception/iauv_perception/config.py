@@ -9,6 +9,8 @@ import math
 from iauv_common.object_model import ObjectModel
 from iauv_common.validation import Schema, field
 
+from iauv_perception.marker_detection import DetectorConfig
+
 
 class Navigation(Schema):
     datum_latitude: float = field("latitude of the world origin", "deg", ge=-90.0, le=90.0)
@@ -42,6 +44,10 @@ class Detector(Schema):
     minimum_area: float = field("smaller blobs are no marker", "px^2", ge=0.0)
     minimum_markers: int = field("fewer markers give no pose (POSIT needs four non-coplanar)", ge=4)
     pixel_sigma_floor: float = field("smallest image-point sigma for the pose covariance", "px", gt=0.0)
+
+    def detector_config(self) -> DetectorConfig:
+        """The marker detector's settings (iauv_perception.marker_detection)."""
+        return DetectorConfig(self.hue_tolerance, self.minimum_saturation, self.minimum_value, self.minimum_area)
 
 
 class Planner(Schema):

@@ -28,7 +28,6 @@ from sensor_msgs.msg import CameraInfo, Image
 
 from iauv_msgs.msg import PoseEstimateStatus
 from iauv_perception.config import PoseEstimationParameters
-from iauv_perception.marker_detection import DetectorConfig
 from iauv_perception.pose_estimation import MarkerModel, estimate_pose
 
 
@@ -40,7 +39,7 @@ class PoseEstimation(StackNode):
         markers = config.object.markers
         self.markers = MarkerModel(list(markers.names), list(markers.hues), markers.position_array)
         d = config.detector
-        self.detector = DetectorConfig(d.hue_tolerance, d.minimum_saturation, d.minimum_value, d.minimum_area)
+        self.detector = d.detector_config()
         self.minimum_markers = d.minimum_markers
         self.pixel_sigma_floor = d.pixel_sigma_floor
         self.intrinsics: np.ndarray | None = None
