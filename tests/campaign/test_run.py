@@ -1,12 +1,27 @@
 """One campaign run (iauv_tools.campaign.run): its row from what the mission wrote, an error or a
-timeout as such, and a finished run found again for --resume."""
+timeout as such, a finished run found again for --resume, and a run under way stopped when the campaign
+is interrupted."""
 
 from __future__ import annotations
 
+import asyncio
 import json
+import threading
+import time
 from pathlib import Path
 
-from iauv_tools.campaign.run import finished_result, result_row, run_directory
+import pytest
+
+from iauv_tools.campaign import run as run_module
+from iauv_tools.campaign.run import (
+    RunCancelledError,
+    finished_result,
+    result_row,
+    run_directory,
+    run_mission,
+    stop_runs_under_way,
+)
+from tests.e2e.test_mission_lifecycle import processes_naming
 
 RUN = {"run_id": "abc", "index": 3, "variables": {"seed": 2, "speed": 0.25, "current": [0.1, 0.0, 0.0]}}
 
@@ -53,3 +68,43 @@ def test_a_finished_run_is_found_for_resume(tmp_path: Path) -> None:
     folder.mkdir(parents=True)
     (folder / "result.json").write_text(json.dumps({"run_id": "abc", "completed": True}))
     assert finished_result(tmp_path, RUN) == {"run_id": "abc", "completed": True}
+
+
+def test_an_interrupted_campaign_stops_the_mission_under_way_and_its_nodes_and_the_run_gives_no_row(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A stand-in for `scripts/iauv mission`: it starts a node in a session of its own that names the
+    run's folder and ignores SIGINT (as a node whose mission died before it could stop it), then waits."""
+    mission = tmp_path / "iauv"
+    mission.write_text(
+        "#!/usr/bin/env python3\n"
+        "import signal, subprocess, sys, time\n"
+        "out = sys.argv[sys.argv.index('--out') + 1]\n"
+        "node = 'import signal, time; signal.signal(signal.SIGINT, signal.SIG_IGN); time.sleep(600)'\n"
+        "subprocess.Popen([sys.executable, '-c', node, out], start_new_session=True)\n"
+        "time.sleep(600)\n"
+    )
+    mission.chmod(0o755)
+    monkeypatch.setattr(run_module, "IAUV", mission)
+    run = RUN | {"arguments": [], "config": {}, "wall_timeout": 600.0}
+    folder = run_directory(tmp_path, run)
+    outcome: list[BaseException] = []
+
+    def worker() -> None:
+        try:
+            run_mission(run, str(tmp_path), "failed")
+        except RunCancelledError as error:
+            outcome.append(error)
+
+    thread = threading.Thread(target=worker)
+    thread.start()
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline and not processes_naming(str(folder / "mission"), "-c"):
+        time.sleep(0.05)
+    assert processes_naming(str(folder / "mission"), "-c"), "the stand-in's node did not start"
+    assert asyncio.run(stop_runs_under_way(grace=5.0)) == 1
+    thread.join(10.0)
+    assert len(outcome) == 1  # RunCancelledError
+    assert not (folder / "result.json").exists()  # no row: --resume runs it again
+    assert not processes_naming(str(folder))  # the mission and its node are gone
+    assert asyncio.run(stop_runs_under_way(grace=5.0)) == 0

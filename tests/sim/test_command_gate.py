@@ -16,7 +16,7 @@ ONE = np.ones(3)
 
 
 def gate(realtime: bool = False, wait: float = 2.0) -> CommandGate:
-    return CommandGate(ACTUATORS, wait, 50 * TICK, TICK, 0.01, realtime=realtime)
+    return CommandGate(ACTUATORS, wait, wait, 50 * TICK, TICK, 0.01, realtime=realtime)
 
 
 def answer_all(g: CommandGate, tick: int, value: float = 1.0) -> None:
@@ -74,18 +74,21 @@ def test_unstamped_thrust_answers_until_a_stamped_thrust_command_is_seen() -> No
     assert g.close(TICK)[THRUSTERS].tolist() == [2.0, 2.0, 2.0]
 
 
+def step(g: CommandGate, k: int, answering: tuple[str, ...]) -> tuple[list[str], float, dict]:
+    """Tick k answered by `answering`: the actuators it missed, the wall time it waited, its commands."""
+    g.open(k * TICK)
+    for actuator in answering:
+        g.offer(actuator, k * TICK, ONE)
+    start = time.monotonic()
+    missing = g.wait()
+    waited = time.monotonic() - start
+    return missing, waited, g.close(k * TICK)
+
+
 def test_a_silent_actuator_is_no_longer_waited_for_and_reaches_its_safe_state() -> None:
-    g = CommandGate(ACTUATORS, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
+    g = CommandGate(ACTUATORS, 0.05, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
     for k in range(6):
-        g.open(k * TICK)
-        g.offer(ARM, k * TICK, ONE)
-        g.offer(GRIPPER, k * TICK, ONE)
-        if k == 0:
-            g.offer(THRUSTERS, 0, ONE)
-        start = time.monotonic()
-        missing = g.wait()
-        waited = time.monotonic() - start
-        commands = g.close(k * TICK)
+        missing, waited, commands = step(g, k, (ARM, GRIPPER, THRUSTERS) if k == 0 else (ARM, GRIPPER))
         if k == 1:
             assert missing == [THRUSTERS] and waited >= 0.04
         if k >= 2:
@@ -98,8 +101,38 @@ def test_a_silent_actuator_is_no_longer_waited_for_and_reaches_its_safe_state() 
     assert g.timing()["silent"] == []
 
 
+def test_a_first_answer_is_awaited_longer_than_any_later_one() -> None:
+    """The stack's first pass through a tick does one-time work: tick 0 waits first_wait_timeout (here
+    30 s) for each actuator's first answer (the gripper's comes after 0.15 s, past wait_timeout's
+    0.05 s); later ticks wait wait_timeout."""
+    g = CommandGate(ACTUATORS, 0.05, 30.0, 50 * TICK, TICK, 0.01, realtime=False)
+    g.open(0)
+    g.offer(THRUSTERS, 0, ONE)
+    g.offer(ARM, 0, ONE)
+    threading.Timer(0.15, g.offer, (GRIPPER, 0, ONE)).start()
+    assert g.wait() == []
+    g.close(0)
+    missing, waited, _ = step(g, 1, (THRUSTERS, ARM))
+    assert missing == [GRIPPER] and waited < 15.0  # wait_timeout: it has answered once
+    assert g.timing()["unanswered_ticks"] == 1
+
+
+def test_an_actuator_that_never_answers_is_silenced_after_the_first_wait_and_not_awaited_long_again() -> None:
+    g = CommandGate(ACTUATORS, 0.05, 1.0, 50 * TICK, TICK, 0.01, realtime=False)
+    missing, waited, _ = step(g, 0, (THRUSTERS, ARM))
+    assert missing == [GRIPPER] and waited >= 0.95
+    for k in (1, 2):
+        missing, waited, _ = step(g, k, (THRUSTERS, ARM))
+        assert missing == [] and waited < 0.9  # silent: not awaited
+    g.open(3 * TICK)
+    assert g.offer(GRIPPER, 2 * TICK, ONE) is Refusal.LATE  # it speaks (late): awaited again, but briefly
+    g.close(3 * TICK)
+    missing, waited, _ = step(g, 4, (THRUSTERS, ARM))
+    assert missing == [GRIPPER] and 0.04 <= waited < 0.9
+
+
 def test_when_every_actuator_is_silent_a_tick_waits_for_any_of_them() -> None:
-    g = CommandGate(ACTUATORS, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
+    g = CommandGate(ACTUATORS, 0.05, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
     g.open(0)
     assert g.wait() == list(ACTUATORS)
     g.close(0)

@@ -24,7 +24,16 @@ from iauv_common.validation import ConfigurationError
 from iauv_tools.campaign.engine import EngineError, TlsFiles, local_cluster, remote_client
 from iauv_tools.campaign.report import write_campaign_report
 from iauv_tools.campaign.results import collect_rows, write_tables
-from iauv_tools.campaign.run import RESULT, finished_result, run_directory, run_mission, variable_columns
+from iauv_tools.campaign.run import (
+    RESULT,
+    finished_result,
+    run_directory,
+    run_mission,
+    stop_leftovers,
+    stop_runs_under_way,
+    variable_columns,
+    wait_for_previous_attempt,
+)
 from iauv_tools.campaign.spec import RunSpec, expand, load_spec
 from iauv_tools.cli import build_parser
 from iauv_tools.launch.mission_config import load_mission_config
@@ -152,10 +161,18 @@ def run(arguments: argparse.Namespace) -> int:
         interrupted = True
         print("[campaign] interrupted: stopping the runs under way (the finished ones are kept)", flush=True)
         client.cancel(list(futures))
+        stopped = client.run(stop_runs_under_way, on_error="return")
+        print(f"[campaign] stopped {sum(n for n in stopped.values() if isinstance(n, int))} missions", flush=True)
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+    if interrupted and cluster is not None:  # a worker that died first: its missions stop themselves
+        for r in pending:
+            folder = run_directory(out, r.as_dict())
+            if folder.is_dir() and finished_result(out, r.as_dict()) is None:
+                wait_for_previous_attempt(folder)
+                stop_leftovers(folder)
     rows = collect_rows(out)
     if rows:
         write_tables(out, rows)

@@ -5,11 +5,15 @@ ROS_DOMAIN_ID), and the run's result row.
 The mission is a child process in a session of its own that dies with the worker (PR_SET_PDEATHSIG):
 a worker killed mid-run leaves no mission behind, and Dask hands the run to another worker, which
 starts it again from nothing. A mission that outlives its wall timeout is interrupted (SIGINT, as a
-user's Ctrl-C: it stops its processes and writes what it has), then killed.
+user's Ctrl-C: it stops its processes and writes what it has), then killed. A campaign that is
+interrupted stops the missions under way on every worker (`stop_runs_under_way`, through
+`Client.run`) and waits until they and their nodes are gone; their runs give no row, and `--resume`
+runs them again.
 """
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import ctypes
 import json
@@ -28,8 +32,14 @@ from iauv_common.atomic_files import write_json_atomically, write_text_atomicall
 IAUV = Path(__file__).resolve().parents[2] / "iauv"  # this checkout's entrypoint, on every worker
 RESULT = "result.json"
 ATTEMPT = "attempt"  # host and pid of the mission under way
+CANCELLED = "cancelled"  # the campaign stopped this run: it gives no row
 PR_SET_PDEATHSIG = 1
 STOP_GRACE = 30.0  # [s] from SIGINT to SIGKILL
+_UNDER_WAY: dict[Path, subprocess.Popen] = {}  # this worker's missions, by run folder
+
+
+class RunCancelledError(RuntimeError):
+    """The campaign was interrupted while this run's mission was under way."""
 
 
 def run_directory(root: Path, run: dict[str, Any]) -> Path:
@@ -77,6 +87,26 @@ def stop_leftovers(folder: Path) -> None:
                 os.kill(int(entry.name), signal.SIGKILL)
 
 
+async def stop_runs_under_way(grace: float = STOP_GRACE) -> int:
+    """On a worker (`Client.run`): interrupt the missions under way as Ctrl-C does, wait up to `grace`
+    seconds for them to stop their nodes, then kill what is left of them; returns how many there were.
+    Their runs raise RunCancelledError instead of giving a row."""
+    under_way = list(_UNDER_WAY.items())
+    for folder, process in under_way:
+        (folder / CANCELLED).touch()
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, signal.SIGINT)
+    deadline = time.monotonic() + grace
+    while any(process.poll() is None for _, process in under_way) and time.monotonic() < deadline:
+        await asyncio.sleep(0.2)
+    for folder, process in under_way:
+        if process.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(process.pid, signal.SIGKILL)
+        stop_leftovers(folder)
+    return len(under_way)
+
+
 def _die_with_parent() -> None:
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
@@ -116,6 +146,7 @@ def run_mission(run: dict[str, Any], root: str, keep_bags: str) -> dict[str, Any
             command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True, preexec_fn=_die_with_parent
         )
         write_text_atomically(folder / ATTEMPT, f"{socket.gethostname()} {process.pid}\n")
+        _UNDER_WAY[folder] = process
         try:
             returncode = process.wait(run["wall_timeout"])
         except subprocess.TimeoutExpired:
@@ -125,6 +156,10 @@ def run_mission(run: dict[str, Any], root: str, keep_bags: str) -> dict[str, Any
         except BaseException:
             _stop(process)
             raise
+        finally:
+            _UNDER_WAY.pop(folder, None)
+    if (folder / CANCELLED).exists():
+        raise RunCancelledError(f"{folder.name}: the campaign was interrupted")
     row = result_row(run, folder, returncode, timed_out, time.monotonic() - started)
     keep = keep_bags == "all" or (keep_bags == "failed" and row["outcome"] != "COMPLETED")
     if not keep and (mission / "bag").exists():

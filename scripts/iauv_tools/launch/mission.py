@@ -340,8 +340,7 @@ def run(arguments: Any, console: Console) -> int:
         say("interrupted: shutting down")
         outcome["interrupted"] = True
     finally:
-        # A second Ctrl-C or SIGTERM (a campaign stopping its worker sends both) must not cut the stop
-        # short: the nodes run in sessions of their own and would outlive the mission.
+        # Ignored from here on, interrupted or not (see interrupt()).
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         stop_all([p for p in processes if p is not recorder])
@@ -393,6 +392,11 @@ def run(arguments: Any, console: Console) -> int:
 
 
 def interrupt(*_: object) -> None:
+    # The first Ctrl-C or SIGTERM stops the mission; one more (a campaign stopping its worker may send
+    # both) must not cut the stop short, even before the `finally` that stops the nodes is reached: they
+    # run in sessions of their own and would outlive the mission.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     raise KeyboardInterrupt
 
 

@@ -12,6 +12,10 @@
     lockstep_commands: [thrusters/command, arm/command, gripper/command]
     lockstep_timeout: 1.0         # [s, wall] a lockstep tick waits this long for a topic; then the topic is
                                   # silent and later ticks stop waiting for it until it answers again
+    lockstep_first_timeout: 10.0  # [s, wall] ... and this long for a topic's first answer: the stack's first
+                                  # pass does one-time work (first messages through each node, first calls
+                                  # into its libraries) that took over 1 s on a 2-core machine running two
+                                  # missions and a test suite
     command_timeout: 0.5          # [s] a topic silent this long puts its actuators in the safe state: zero
                                   # thrust; arm and fingers holding where they are (docs/interfaces.md)
     # The safe state of an actuator whose controller is silent (command_timeout): thrusters at zero, and the

@@ -13,8 +13,11 @@ one (a late command beats a stale one), counted as late.
 
 Lockstep waits, per tick, for every actuator of `lockstep` that is not silent; an actuator that
 leaves a tick unanswered for `wait_timeout` wall seconds becomes silent (later ticks stop waiting for
-it until it answers again). Both modes: an actuator with no valid command for `command_timeout` of sim
-time is in its safe state (the caller applies it: zero thrust, joints holding).
+it until it answers again). Its first answer is awaited for `first_wait_timeout` instead: the stack's
+first pass through a tick does one-time work (first messages through every node, first calls into
+its libraries) that takes far longer than any later tick on a loaded machine. Both modes: an
+actuator with no valid command for `command_timeout` of sim time is in its safe state (the caller
+applies it: zero thrust, joints holding).
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ class _Actuator:
     answered: int | None = None  # the open tick it answered
     last_valid_tick: int | None = None  # sim time [ns] of the newest tick a valid command came for
     silent: bool = False
+    started: bool = False  # it answered a tick, or was silenced once: later waits are wait_timeout
 
 
 def percentiles(samples: Iterable[float]) -> dict[str, float]:
@@ -64,22 +68,25 @@ class CommandGate:
         self,
         lockstep: Iterable[str],
         wait_timeout: float,
+        first_wait_timeout: float,
         command_timeout_ns: int,
         period_ns: int,
         wall_period: float,
         realtime: bool,
         window: int = 2000,
     ) -> None:
-        """Args: the actuators a lockstep tick waits for; the wall seconds a tick waits for one of them;
-        the sim time [ns] after which a silent actuator is in its safe state; one tick [ns] and its wall
-        duration [s] (realtime: period / realtime_factor); realtime stepping (late commands are taken
-        when they are the newest); how many recent ticks the timing figures cover."""
+        """Args: the actuators a lockstep tick waits for; the wall seconds a tick waits for one of them,
+        and for its first answer; the sim time [ns] after which a silent actuator is in its safe state;
+        one tick [ns] and its wall duration [s] (realtime: period / realtime_factor); realtime stepping
+        (late commands are taken when they are the newest); how many recent ticks the timing figures
+        cover."""
         self.lockstep = tuple(lockstep)
         if not self.lockstep or any(a not in ACTUATORS for a in self.lockstep):
             raise ValueError(f"lockstep actuators must be some of {ACTUATORS}")
-        if not wait_timeout > 0.0 or command_timeout_ns <= 0 or period_ns <= 0 or not wall_period > 0.0:
+        if not min(wait_timeout, first_wait_timeout, wall_period) > 0.0 or min(command_timeout_ns, period_ns) <= 0:
             raise ValueError("timeouts and periods must be positive")
-        self.wait_timeout, self.command_timeout_ns = wait_timeout, command_timeout_ns
+        self.wait_timeout, self.first_wait_timeout = wait_timeout, first_wait_timeout
+        self.command_timeout_ns = command_timeout_ns
         self.period_ns, self.wall_period, self.realtime = period_ns, wall_period, realtime
         self._condition = threading.Condition()
         self._last_closed: int | None = None
@@ -113,17 +120,25 @@ class CommandGate:
                 self._answered_at.pop(stamp, None)
 
     def wait(self) -> list[str]:
-        """Lockstep: block until every awaited actuator answered the open tick or `wait_timeout`
-        passes; returns the actuators that did not answer (they become silent). When every actuator is
-        silent the tick waits for any of them: a stack that answers nothing does not make the
-        simulator race ahead."""
-        deadline = time.monotonic() + self.wait_timeout
+        """Lockstep: block until every awaited actuator answered the open tick or its timeout passes
+        (`first_wait_timeout` for one that has never answered nor been silenced, else `wait_timeout`);
+        returns the actuators that did not answer (they become silent). When every actuator is silent
+        the tick waits for any of them: a stack that answers nothing does not make the simulator race
+        ahead."""
+        start = time.monotonic()
         with self._condition:
-            while (missing := self._missing()) and (remaining := deadline - time.monotonic()) > 0.0:
+            while missing := self._missing():
+                timeout = max(self._timeout_of(name) for name in missing)
+                remaining = start + timeout - time.monotonic()
+                if remaining <= 0.0:
+                    break
                 self._condition.wait(remaining)
             for name in missing:
-                self._actuators[name].silent = True
+                self._actuators[name].silent = self._actuators[name].started = True
             return missing
+
+    def _timeout_of(self, name: str) -> float:
+        return self.wait_timeout if self._actuators[name].started else self.first_wait_timeout
 
     def _missing(self) -> list[str]:
         awaited = [name for name in self.lockstep if not self._actuators[name].silent]
@@ -203,7 +218,7 @@ class CommandGate:
 
     @staticmethod
     def _take(a: _Actuator, stamp: int, values: Array) -> None:
-        a.values, a.stamp, a.silent = values, stamp, False
+        a.values, a.stamp, a.silent, a.started = values, stamp, False, True
         if a.last_valid_tick is None or stamp > a.last_valid_tick:
             a.last_valid_tick = stamp
 

@@ -299,6 +299,9 @@ class Simulator(Schema):
     )
     lockstep_commands: list[Literal[COMMAND_TOPICS]] = field("command topics a lockstep tick waits for", min_length=1)
     lockstep_timeout: float = field("a lockstep tick waits this long for a silent topic", "s (wall)", gt=0.0)
+    lockstep_first_timeout: float = field(
+        "a lockstep tick waits this long for a topic's first answer (the stack's one-time work)", "s (wall)", gt=0.0
+    )
     command_timeout: float = field("a topic silent this long puts its actuators in the safe state", "s", gt=0.0)
     safe_state: SafeState
     lockstep_wait_for_peers: bool = field("peers start-up: wait for a publisher on every lockstep topic")

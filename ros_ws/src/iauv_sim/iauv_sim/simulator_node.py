@@ -99,6 +99,7 @@ class Simulator(LeanNode):
         self.gate = CommandGate(
             [ACTUATOR_OF_TOPIC[t] for t in c.lockstep_commands],
             c.lockstep_timeout,
+            c.lockstep_first_timeout,
             round(c.command_timeout * 1e9),
             self.period_ns,
             c.control_period / c.realtime_factor,
@@ -510,11 +511,12 @@ class Simulator(LeanNode):
             self.publish_tick(now, due, evaluation)
             self.publish_off_path(now, due, evaluation)
             if c.stepping == "lockstep":
+                waiting = time.monotonic()
                 missing = self.gate.wait()
                 if missing:
                     self.get_logger().warning(
                         f"tick at {now * 1e-9:.2f} s: no command from {', '.join(missing)} within "
-                        f"{c.lockstep_timeout} s; later ticks do not wait for it until it answers again"
+                        f"{time.monotonic() - waiting:.1f} s; later ticks do not wait for it until it answers again"
                     )
             else:
                 delay = wall_start + (self.tick + 1) * c.control_period / c.realtime_factor - time.monotonic()
