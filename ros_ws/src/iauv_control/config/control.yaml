@@ -47,6 +47,15 @@
       jerk_fraction: 0.2          # trapezoidal acceleration: 1 s of jerk at each end of the 5 s ramp
       heading: 0.0                # [rad] straight along world x (east), the vehicle's initial heading
       depth: 0.0                  # world z of the path [m]: the initial depth
+      # Beyond the paper (iauv_control.path_offset): while the object is tracked the path moves sideways
+      # so that it passes the object at the distance the arm is laid out for (arm.grasp_station's 0.45 m).
+      # 0.1 m nearer, the wrist bent to 2.8 rad and the grip slipped in the lift. The deadband is above
+      # the tracked position's error in clear water at 1 m (1-2 cm), so that the path stays straight for
+      # an object where it is expected; the time constant leaves the sway loop (0.5 Hz) 3x faster.
+      object_distance: 0.45       # [m] left of the path
+      path_offset_deadband: 0.03  # [m]
+      path_offset_limit: 0.15     # [m]
+      path_offset_time_constant: 1.0  # [s]
 
     arm:
       # Rest (navigation phase): stretched forward, the wrist leaning forward so that the camera looks

@@ -24,8 +24,8 @@ from iauv_control.clik import Clik, quaternion_error
 from iauv_control.config import ControlParameters
 from iauv_control.grasp_targets import GraspGeometry, grasp_geometry
 from iauv_control.joint_control import JointPid
-from iauv_control.object_track import ObjectTrack
 from iauv_control.palm_correction import PalmCorrection
+from iauv_control.track_observation import new_track, observe
 from iauv_msgs.msg import ArmState
 
 
@@ -38,15 +38,11 @@ class ArmControllerNode(TickedNode):
         self.pid: JointPid | None = None
         self.reference: ArmReference | None = None
         self.grasp: GraspGeometry | None = None
-        self.track = self.new_track()
+        self.track = new_track(self.config.tracking)
         self.last_qdot_ref: np.ndarray | None = None
         self.command_pub = self.create_publisher(JointState, contract.ARM_COMMAND, RELIABLE)
         self.state_pub = self.create_publisher(ArmState, contract.ARM_STATE, RELIABLE)
         self.start_ticking(odometry_topic=c.odometry_topic, phase=True, wait_for_phase=c.wait_for_phase)
-
-    def new_track(self) -> ObjectTrack:
-        t = self.config.tracking
-        return ObjectTrack(t.position_drift, t.angle_drift, t.restart_after)
 
     def on_robot(self, robot: RobotModel) -> None:
         a = self.config.arm
@@ -65,17 +61,13 @@ class ArmControllerNode(TickedNode):
 
     def on_restart(self, keep_through: int | None) -> None:
         super().on_restart(keep_through)
-        self.track = self.new_track()
+        self.track = new_track(self.config.tracking)
         self.last_qdot_ref = None
         if self.robot is not None:
             self.on_robot(self.robot)
 
     def on_perception(self, perception: Perception, phase: PhaseState) -> None:
-        camera = self.placement_at(perception.stamp, contract.CAMERA_OPTICAL)
-        if perception.pose is None or camera is None:
-            return
-        covariance = np.asarray(perception.pose.pose.covariance, dtype=float).reshape(6, 6)
-        self.track.observe(perception.stamp * 1e-9, phase.phase, camera, se3_of(perception.pose.pose.pose), covariance)
+        observe(self, self.track, perception, phase)
 
     def answer(self, tick: Tick) -> None:
         if tick.odometry is None:

@@ -22,6 +22,7 @@ from iauv_control.finger_control import FingerGains
 from iauv_control.gripper_reference import GripperMotion
 from iauv_control.joint_control import JointPidGains
 from iauv_control.palm_correction import PalmCorrectionGains
+from iauv_control.path_offset import PathOffsetSettings
 from iauv_control.pid import PidGains
 from iauv_control.thruster_allocation import ThrusterAllocation
 from iauv_control.vehicle_control import RestoringForces
@@ -88,6 +89,15 @@ class Reference(Schema):
     jerk_fraction: float = field("each end of the trapezoidal acceleration, as a fraction of the ramp", gt=0.0, le=0.5)
     heading: float = field("the path's heading in world", "rad")
     depth: float = field("the path's world z (0: the initial depth)", "m")
+    object_distance: float = field("the object's distance beside the path the arm is laid out for (left > 0)", "m")
+    path_offset_deadband: float = field("object deviations from object_distance that leave the path", "m", ge=0.0)
+    path_offset_limit: float = field("the largest sideways move of the path (0: never)", "m", ge=0.0)
+    path_offset_time_constant: float = field("of the path's sideways move", "s", gt=0.0)
+
+    def path_offset(self) -> PathOffsetSettings:
+        return PathOffsetSettings(
+            self.object_distance, self.path_offset_deadband, self.path_offset_limit, self.path_offset_time_constant
+        )
 
 
 class Arm(Schema):

@@ -1,8 +1,10 @@
 """Vehicle controller node: six SISO PIDs and the thruster allocation (iauv_control.vehicle_control) on
 the navigation's estimate (odometry_topic), following the reference it publishes on
 control/vehicle_reference: a straight path at constant depth with the paper's speed profile (5 s of
-trapezoidal acceleration, then cruise, never stopping), started by the mission's navigation phase; a
-safe abort ramps the speed down and holds. Thrust goes out stamped with its tick on
+trapezoidal acceleration, then cruise, never stopping), started by the mission's navigation phase,
+moved sideways while the object is tracked so that it passes the object at the arm's design distance
+(iauv_control.path_offset, on the object track of iauv_control.track_observation); a safe abort ramps
+the speed down and holds. Thrust goes out stamped with its tick on
 thrusters/command_stamped (contract v2) or unstamped on thrusters/command (v1).
 """
 
@@ -18,16 +20,19 @@ from iauv_common.ros.conversions import odometry, quaternion_of, to_stamp, vecto
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import RELIABLE
 from iauv_common.ros.spinning import run_node
-from iauv_common.ros.ticked_node import Tick, TickedNode
+from iauv_common.ros.ticked_node import Perception, PhaseState, Tick, TickedNode
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Float64MultiArray
 
 from iauv_control.config import ControlParameters
+from iauv_control.path_offset import PathOffset
+from iauv_control.track_observation import new_track, observe
 from iauv_control.trajectory import SpeedProfile
 from iauv_control.vehicle_control import VehicleController, VehicleState
 from iauv_msgs.msg import ThrusterCommand
 
 MOVING = (Phase.NAVIGATION, Phase.TRACKING, Phase.POSITIONING, Phase.GRASPING, Phase.LIFTING, Phase.COMPLETED)
+AIMING = (Phase.TRACKING, Phase.POSITIONING)  # the path's sideways move follows the object track
 
 
 def state_of(message: Odometry) -> VehicleState:
@@ -39,7 +44,7 @@ def state_of(message: Odometry) -> VehicleState:
 
 class VehicleControllerNode(TickedNode):
     def __init__(self, **node_options: object) -> None:
-        super().__init__("vehicle_controller", **node_options)
+        super().__init__("vehicle_controller", robot=True, perception=True, **node_options)
         self.config = c = node_config(self, ControlParameters, package_defaults("iauv_control", "control"))
         self.period = c.control_period
         self.controller = VehicleController(
@@ -47,6 +52,8 @@ class VehicleControllerNode(TickedNode):
         )
         self.profile = self.new_profile()
         self.start: np.ndarray | None = None
+        self.track = new_track(c.tracking)
+        self.path_offset = PathOffset(c.reference.path_offset(), self.period)
         self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, RELIABLE)
         self.thrust_v1_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, RELIABLE)
         self.reference_pub = self.create_publisher(Odometry, contract.VEHICLE_REFERENCE, RELIABLE)
@@ -60,7 +67,12 @@ class VehicleControllerNode(TickedNode):
         super().on_restart(keep_through)
         self.profile = self.new_profile()
         self.start = None
+        self.track = new_track(self.config.tracking)
+        self.path_offset = PathOffset(self.config.reference.path_offset(), self.period)
         self.controller.pid.reset()
+
+    def on_perception(self, perception: Perception, phase: PhaseState) -> None:
+        observe(self, self.track, perception, phase)
 
     def stamped(self) -> bool:
         """Whether thrust goes out stamped (contract v2)."""
@@ -69,15 +81,21 @@ class VehicleControllerNode(TickedNode):
             return self.contract_version >= 2
         return mode == "stamped"
 
-    def reference(self, now: float) -> VehicleState:
+    def reference(self, now: float, offset: float = 0.0, offset_rate: float = 0.0) -> VehicleState:
+        """The path's pose and body velocity at `now` [s], moved `offset` [m] to its left at `offset_rate`
+        [m/s]."""
         distance, speed, _ = self.profile.sample(now)
         start = self.start if self.start is not None else np.zeros(3)
         heading, depth = self.config.reference.heading, self.config.reference.depth
         direction = np.array([math.cos(heading), math.sin(heading), 0.0])
-        position = np.array([start[0], start[1], depth]) + distance * direction
+        left = np.array([-math.sin(heading), math.cos(heading), 0.0])
+        position = np.array([start[0], start[1], depth]) + distance * direction + offset * left
         half = 0.5 * heading
         return VehicleState(
-            position, np.array([0.0, 0.0, math.sin(half), math.cos(half)]), np.array([speed, 0.0, 0.0]), np.zeros(3)
+            position,
+            np.array([0.0, 0.0, math.sin(half), math.cos(half)]),
+            np.array([speed, offset_rate, 0.0]),
+            np.zeros(3),
         )
 
     def answer(self, tick: Tick) -> None:
@@ -90,7 +108,9 @@ class VehicleControllerNode(TickedNode):
             self.profile.start(phase.start)
         elif phase.phase == Phase.ABORTED:
             self.profile.stop(phase.start)
-        reference = self.reference(tick.time)
+        if phase.phase in AIMING and self.track.pose is not None:
+            self.path_offset.aim(self.start, self.config.reference.heading, self.track.pose.translation)
+        reference = self.reference(tick.time, *self.path_offset.step())
         thrust, _ = self.controller.update(state_of(tick.odometry), reference, self.period)
         values = [float(x) for x in thrust]
         if self.stamped():
