@@ -8,6 +8,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import pinocchio as pin
+from iauv_common.contract import PALM
+from iauv_common.robot_model import RobotModel
+from iauv_mission.report.series import load_series, rotation_matrix
+
 from iauv_tools.environment import REPO
 
 IAUV = str(REPO / "scripts" / "iauv")
@@ -30,3 +36,38 @@ def run_mission(out: Path, speed: float, sensors: str) -> dict[str, Any]:
         "speed": speed,
         "sensors": sensors,
     }
+
+
+def run_configured_mission(tmp_path: Path, config: str, seed: int = 1, sensors: str = "noisy") -> dict[str, Any]:
+    """`scripts/iauv mission --config` with the YAML text `config`, at 0.25 m/s; its metrics (asserted
+    written), transitions and output folder."""
+    path = tmp_path / "config.yaml"
+    path.write_text(config)
+    out = tmp_path / "mission"
+    command = [IAUV, "mission", "--sensors", sensors, "--seed", str(seed), "--config", str(path), "--out", str(out)]
+    result = subprocess.run([*command, "--quiet"], capture_output=True, text=True, timeout=900)
+    assert (out / "metrics.json").is_file(), result.stderr[-3000:]
+    return {
+        "metrics": json.loads((out / "metrics.json").read_text()),
+        "transitions": json.loads((out / "mission.json").read_text())["transitions"],
+        "out": out,
+        "stderr": result.stderr,
+    }
+
+
+def phase_start(transitions: list[dict[str, Any]], phase: str) -> float:
+    return next(t["time"] for t in transitions if t["phase"] == phase)
+
+
+def palm_offset_from_the_axis(out: Path, at: float) -> float:
+    """Horizontal distance [m] of the true palm (on the hand's axis) from the object's true axis at sim
+    time `at` [s], from the bag's ground truth and joint_states."""
+    series = load_series(out / "bag")
+    robot = RobotModel(series.robot_description)
+    k = int(np.searchsorted(series.joint_time, at))
+    q = robot.configuration(dict(zip(series.joint_names, series.joint_positions[k], strict=True)))
+    when = series.joint_time[k : k + 1]
+    vehicle, obj = series.vehicle.at(when), series.object.at(when)
+    palm = pin.SE3(rotation_matrix(vehicle.orientation[0]), vehicle.position[0]) * robot.placement_in_base(q, PALM)
+    in_object = pin.SE3(rotation_matrix(obj.orientation[0]), obj.position[0]).actInv(palm.translation)
+    return float(np.hypot(in_object[0], in_object[1]))

@@ -28,7 +28,7 @@ from iauv_common.ros.ticked_node import Perception, PhaseState, Tick, TickedNode
 from std_msgs.msg import String
 
 from iauv_control.grasp_targets import GraspGeometry, grasp_geometry
-from iauv_control.object_track import ObjectTrack
+from iauv_control.track_observation import new_track
 from iauv_mission.config import SequencerParameters
 from iauv_mission.phases import Observation, PhaseMachine, hand_measures
 from iauv_msgs.msg import MissionPhase, Readiness
@@ -44,7 +44,7 @@ class Sequencer(TickedNode):
         self.readiness: dict[str, Readiness] = {}
         self.stack_is_ready = False
         self.machine = PhaseMachine(c.phases)
-        self.track = self.new_track()
+        self.track = new_track(self.config.tracking)
         self.grasp: GraspGeometry | None = None
         self.frames_seen: list[bool] = []
         self.sim_time = 0.0
@@ -54,10 +54,6 @@ class Sequencer(TickedNode):
         self.create_subscription(String, contract.MISSION_ABORT, self.on_abort, RELIABLE)
         self.start_ticking(odometry_topic=c.odometry_topic)
         self.publish_stack_readiness()
-
-    def new_track(self) -> ObjectTrack:
-        t = self.config.tracking
-        return ObjectTrack(t.position_drift, t.angle_drift, t.restart_after)
 
     # -- the handshake -------------------------------------------------------------------------------
     def on_node_ready(self, message: Readiness) -> None:
@@ -116,7 +112,7 @@ class Sequencer(TickedNode):
         super().on_restart(keep_through)
         self.machine = PhaseMachine(self.config.phases)
         self.machine.reason = "the simulator restarted: the mission starts over"
-        self.track = self.new_track()
+        self.track = new_track(self.config.tracking)
         self.frames_seen = []
 
     def on_perception(self, perception: Perception, phase: PhaseState) -> None:
