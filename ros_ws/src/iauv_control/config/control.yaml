@@ -107,10 +107,16 @@
       tracking_time: 3.0
       positioning_time: 3.0
       descend_time: 2.0
-      lift_time: 1.5
+      # The lift goes straight up where the object lay (world-fixed, so that the floor's friction never
+      # loads the grip) only until the object clears the floor, then the carry takes it along with the
+      # vehicle. While it is world-fixed the vehicle moves on and the hand reaches back towards the end
+      # of the arm's reach: lifting 0.1 m over 1.5 s left the flange 10-13 cm and 0.5 rad off its
+      # reference by the end, and a grasp a little off (murky water, a turned object) rotated in the
+      # hand and slipped; 4 cm over 0.75 s halves both (docs/results.md, "The lift's reach").
+      lift_time: 0.75
       carry_time: 4.0
       abort_time: 3.0
-      lift_height: 0.1            # [m] straight up before carrying
+      lift_height: 0.04           # [m] straight up before carrying
       safety_height: 0.05         # [m] the palm over the object before descending (paper: "safety distance")
       # Watch point (tracking): the palm beside and below the bow, on the object's side (y is mirrored to
       # it), near where the positioning starts, so that the camera looks ahead and down at the object
