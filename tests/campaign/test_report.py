@@ -11,12 +11,12 @@ from iauv_tools.campaign.results import write_tables
 
 def rows() -> list[dict]:
     out = []
-    for index, (speed, current, completed) in enumerate(
+    for index, (speed, current, completed, success) in enumerate(
         [
-            (0.1, "[0.0, 0.0, 0.0]", True),
-            (0.1, "[0.05, 0.0, 0.0]", True),
-            (0.25, "[0.0, 0.0, 0.0]", True),
-            (0.25, "[0.05, 0.0, 0.0]", False),
+            (0.1, "[0.0, 0.0, 0.0]", True, True),
+            (0.1, "[0.05, 0.0, 0.0]", True, False),
+            (0.25, "[0.0, 0.0, 0.0]", True, True),
+            (0.25, "[0.05, 0.0, 0.0]", False, False),
         ]
     ):
         out.append(
@@ -26,6 +26,8 @@ def rows() -> list[dict]:
                 "var_speed": speed,
                 "var_current": current,
                 "completed": completed,
+                "success": success,
+                "shortfalls": "" if success else ("not held at the end" if completed else "ended ABORTED"),
                 "outcome": "COMPLETED" if completed else "ABORTED",
                 "aborted_in": "" if completed else "LIFTING",
                 "reason": "" if completed else "grasp slipping",
@@ -43,10 +45,11 @@ def rows() -> list[dict]:
 def test_the_report_gives_the_rate_cells_aborts_and_figures_of_the_rows(tmp_path: Path) -> None:
     write_tables(tmp_path, rows())
     page = write_campaign_report(tmp_path, "test").read_text()
-    assert "4 runs, 3 completed: success rate 75%, Wilson 95% interval" in page
-    assert "30% – 95%" in page  # wilson_interval(3, 4)
-    assert page.count("<td>1/1</td>") == 3 and page.count("<td>0/1</td>") == 1
+    assert "4 runs, 2 succeeded (3 COMPLETED): success rate 50%, Wilson" in page
+    assert "15% – 85%" in page  # wilson_interval(2, 4)
+    assert page.count("<td>1/1</td>") == 2 and page.count("<td>0/1</td>") == 2
     assert "<td>LIFTING</td><td>grasp slipping</td><td>1</td>" in page
+    assert "<td>COMPLETED</td><td>not held at the end</td><td>1</td>" in page
     assert 'href="runs/0003-r3"' in page
     figures = {p.name for p in (tmp_path / "figures").iterdir()}
     assert {"success_speed_current.png", "x_error_and_lift_per_speed.png", "outcome_by_speed.png"} <= figures

@@ -1,14 +1,23 @@
-"""Campaign results (iauv_tools.campaign.results): Wilson intervals, success per cell, abort reasons,
-and the Parquet and CSV tables."""
+"""Campaign results (iauv_tools.campaign.results): Wilson intervals, success per cell, why runs failed,
+rows of older campaigns judged again, and the Parquet and CSV tables."""
 
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import pytest
 
-from iauv_tools.campaign.results import abort_reasons, cells, read_table, swept_variables, wilson_interval, write_tables
+from iauv_tools.campaign.results import (
+    abort_reasons,
+    cells,
+    collect_rows,
+    read_table,
+    swept_variables,
+    wilson_interval,
+    write_tables,
+)
 
 
 def row(index: int, speed: float, seed: int, completed: bool, **extra: object) -> dict:
@@ -18,6 +27,8 @@ def row(index: int, speed: float, seed: int, completed: bool, **extra: object) -
         "var_speed": speed,
         "var_seed": seed,
         "completed": completed,
+        "success": completed,
+        "shortfalls": "" if completed else "ended ABORTED",
         "outcome": "COMPLETED" if completed else "ABORTED",
         "aborted_in": "" if completed else "GRASPING",
         "reason": "" if completed else "grasping timed out after 10 s",
@@ -45,9 +56,31 @@ def test_cells_group_the_seeds_of_each_setting_and_abort_reasons_count_by_phase(
     rows = [row(0, 0.1, 1, True), row(1, 0.1, 2, True), row(2, 0.25, 1, True), row(3, 0.25, 2, False)]
     assert swept_variables(rows) == ["var_seed", "var_speed"]
     table = cells(rows)
-    assert [(c["speed"], c["runs"], c["completed"]) for c in table] == [(0.1, 2, 2), (0.25, 2, 1)]
+    assert [(c["speed"], c["runs"], c["succeeded"]) for c in table] == [(0.1, 2, 2), (0.25, 2, 1)]
     assert table[1]["wilson_low"] == pytest.approx(wilson_interval(1, 2)[0])
     assert abort_reasons(rows) == [("GRASPING", "grasping timed out after 10 s", 1)]
+
+
+def test_a_completed_run_that_dropped_the_object_is_a_failure_with_what_it_lacked() -> None:
+    dropped = row(1, 0.1, 2, True, success=False, shortfalls="not held at the end; lifted -0.5 cm < 5 cm")
+    rows = [row(0, 0.1, 1, True), dropped]
+    assert [c["succeeded"] for c in cells(rows)] == [1]
+    assert abort_reasons(rows) == [("COMPLETED", "not held at the end; lifted -0.5 cm < 5 cm", 1)]
+
+
+def test_a_row_from_before_success_was_judged_in_the_world_is_judged_from_its_metrics(tmp_path: Path) -> None:
+    for index, held in ((0, True), (1, False)):
+        folder = tmp_path / "runs" / f"000{index}-r{index}"
+        (folder / "mission").mkdir(parents=True)
+        old = row(index, 0.25, index, True)
+        del old["success"], old["shortfalls"]
+        (folder / "result.json").write_text(json.dumps(old))
+        grasp = {"held_at_end": held, "lift_at_end": 0.16 if held else -0.005, "within_force_limit": True}
+        metrics = {"grasp": grasp, "vehicle": {"min_speed_ratio": 0.97}}
+        (folder / "mission" / "metrics.json").write_text(json.dumps(metrics))
+    rows = collect_rows(tmp_path)
+    assert [r["success"] for r in rows] == [True, False]
+    assert rows[1]["shortfalls"] == "not held at the end; lifted -0.5 cm < 5 cm"
 
 
 def test_tables_hold_every_column_of_every_row(tmp_path: Path) -> None:

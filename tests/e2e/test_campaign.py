@@ -54,12 +54,16 @@ def test_a_local_campaign_table_agrees_with_its_runs_and_parallel_missions_match
     for row in rows:
         metrics = metrics_of(out, row)
         assert row["completed"] == (metrics["final_phase"] == "COMPLETED")
+        assert row["success"] == (row["completed"] and metrics["grasp"]["held_at_end"])  # lifted 16 cm, at speed
         assert row["lift_at_end"] == metrics["grasp"]["lift_at_end"]
         assert row["max_x_error"] == metrics["vehicle"]["pose_error"]["x"]["max_abs"]
         assert row["max_finger_force"] == max(metrics["grasp"]["finger_force_max"])
-        assert row["bag"] == ""  # completed: its bag is not kept (--keep-bags failed)
+        assert row["bag"] == ""  # succeeded: its bag is not kept (--keep-bags failed)
     report = (out / "report.html").read_text()
-    assert f"{len(rows)} runs, {sum(r['completed'] for r in rows)} completed" in report
+    assert (
+        f"{len(rows)} runs, {sum(r['success'] for r in rows)} succeeded ({sum(r['completed'] for r in rows)} COMPLETED)"
+        in report
+    )
     assert report.count("data:image/png;base64,") >= 2
     alone = missions("ideal", 0.25)["metrics"]  # seed 1, run alone
     seed_one = metrics_of(out, rows[0])

@@ -69,14 +69,14 @@ def check_runs(runs: list[RunSpec], folder: Path) -> None:
             path.unlink()
 
 
-def progress(done: int, total: int, completed: int, started: float, skipped: int) -> str:
+def progress(done: int, total: int, succeeded: int, started: float, skipped: int) -> str:
     elapsed = time.monotonic() - started
     fresh = done - skipped
     left = (total - done) * elapsed / fresh if fresh else float("nan")
-    rate = f"{completed / done:.0%}" if done else "-"
+    rate = f"{succeeded / done:.0%}" if done else "-"
     eta = f"~{left / 60:.0f} min left" if fresh else "time left unknown"
     bar = "#" * round(30 * done / total) + "." * (30 - round(30 * done / total))
-    return f"[campaign] [{bar}] {done}/{total} runs, {completed} completed ({rate}), {eta}"
+    return f"[campaign] [{bar}] {done}/{total} runs, {succeeded} succeeded ({rate}), {eta}"
 
 
 def run(arguments: argparse.Namespace) -> int:
@@ -132,7 +132,7 @@ def run(arguments: argparse.Namespace) -> int:
     started = time.monotonic()
     done, completed = (
         skipped,
-        sum(bool(finished_result(out, r.as_dict())["completed"]) for r in runs if r not in pending),
+        sum(bool(finished_result(out, r.as_dict()).get("success")) for r in runs if r not in pending),
     )
     interrupted = False
     futures = {}
@@ -155,7 +155,7 @@ def run(arguments: argparse.Namespace) -> int:
             except Exception as error:  # the run's worker died twice (KilledWorker), or the run itself raised
                 row = error_row(out, r, error)
             done += 1
-            completed += bool(row["completed"])
+            completed += bool(row["success"])
             print(progress(done, len(runs), completed, started, skipped), flush=True)
     except KeyboardInterrupt:
         interrupted = True
@@ -177,8 +177,8 @@ def run(arguments: argparse.Namespace) -> int:
     if rows:
         write_tables(out, rows)
         report = write_campaign_report(out, spec.name)
-        total = sum(bool(r["completed"]) for r in rows)
-        print(f"[campaign] {total}/{len(rows)} completed; results in {out / 'results.parquet'}, report {report}")
+        total = sum(bool(r.get("success")) for r in rows)
+        print(f"[campaign] {total}/{len(rows)} succeeded; results in {out / 'results.parquet'}, report {report}")
     return 130 if interrupted else 0
 
 
@@ -194,6 +194,8 @@ def error_row(out: Path, r: RunSpec, error: BaseException) -> dict[str, Any]:
         "status": "error",
         "outcome": "ERROR",
         "completed": False,
+        "success": False,
+        "shortfalls": "ended ERROR",
         "reason": f"{type(error).__name__}: {error}"[:300] + (f"\n{log.read_text()[-500:]}" if log.is_file() else ""),
         "aborted_in": "",
         "wall_time": None,

@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt
 from iauv_common.atomic_files import write_text_atomically
 
 from iauv_tools.campaign.results import abort_reasons, cells, read_table, swept_variables, wilson_interval
+from iauv_tools.campaign.success import LIFTED_HEIGHT, MIN_SPEED_RATIO
 from iauv_tools.cli import build_parser
 
 
@@ -49,7 +50,7 @@ def figure_heat_map(rows: list[dict[str, Any]], path: Path) -> Path:
         for j, speed in enumerate(speeds):
             members = [r for r in rows if r.get("var_speed") == speed and round(_current_magnitude(r), 4) == current]
             if members:
-                done = sum(bool(r["completed"]) for r in members)
+                done = sum(bool(r.get("success")) for r in members)
                 grid[i][j] = done / len(members)
                 labels[i][j] = f"{done}/{len(members)}"
     figure, axes = plt.subplots(figsize=(1.6 + 1.3 * len(speeds), 1.4 + 0.8 * len(currents)))
@@ -89,7 +90,7 @@ def figure_outcome_by_variable(rows: list[dict[str, Any]], variable: str, path: 
     keys = sorted(groups, key=lambda k: (isinstance(json.loads(k), str), json.loads(k)))
     rates, lows, highs = [], [], []
     for key in keys:
-        done, n = sum(bool(r["completed"]) for r in groups[key]), len(groups[key])
+        done, n = sum(bool(r.get("success")) for r in groups[key]), len(groups[key])
         low, high = wilson_interval(done, n)
         rates.append(done / n)
         lows.append(done / n - low)
@@ -130,13 +131,14 @@ def write_campaign_report(out: Path, name: str | None = None) -> Path:
     for variable in swept_variables(rows):
         pngs.append(figure_outcome_by_variable(rows, variable, figures / f"outcome_by_{variable[4:]}.png"))
     table = cells(rows)
-    keys = [k for k in table[0] if k not in ("runs", "completed", "success_rate", "wilson_low", "wilson_high")]
-    done = sum(bool(r["completed"]) for r in rows)
+    keys = [k for k in table[0] if k not in ("runs", "succeeded", "success_rate", "wilson_low", "wilson_high")]
+    done = sum(bool(r.get("success")) for r in rows)
+    completed = sum(bool(r["completed"]) for r in rows)
     low, high = wilson_interval(done, len(rows))
     cell_rows = [
         [html.escape(json.dumps(c[k])) for k in keys]
         + [
-            f"{c['completed']}/{c['runs']}",
+            f"{c['succeeded']}/{c['runs']}",
             f"{c['success_rate']:.0%}",
             f"{c['wilson_low']:.0%} – {c['wilson_high']:.0%}",
         ]
@@ -167,10 +169,13 @@ def write_campaign_report(out: Path, name: str | None = None) -> Path:
 <style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse;margin:1em 0}}
 td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left}}img{{max-width:100%}}</style></head><body>
 <h1>Campaign {title}</h1>
-<p>{len(rows)} runs, {done} completed: success rate {done / len(rows):.0%}, Wilson 95% interval
-{low:.0%} – {high:.0%} (with 95% confidence the success rate is at least {low:.0%}).</p>
-<h2>Success per cell</h2>{_table(keys + ["completed", "rate", "Wilson 95%"], cell_rows)}
-<h2>Abort reasons by phase</h2>{_table(["phase", "reason", "runs"], aborts) if aborts else "<p>none</p>"}
+<p>{len(rows)} runs, {done} succeeded ({completed} COMPLETED): success rate {done / len(rows):.0%}, Wilson
+95% interval {low:.0%} – {high:.0%} (with 95% confidence the success rate is at least {low:.0%}). Success is
+judged in the world: COMPLETED, the object held at the end and lifted at least
+{100 * LIFTED_HEIGHT:.0f} cm, the forward speed never below {MIN_SPEED_RATIO:.0%} of cruise, the
+fingertip forces within their limit.</p>
+<h2>Success per cell</h2>{_table(keys + ["succeeded", "rate", "Wilson 95%"], cell_rows)}
+<h2>Why runs failed, by phase</h2>{_table(["phase", "reason", "runs"], aborts) if aborts else "<p>none</p>"}
 <h2>Slowest runs</h2>{_table(run_header, [run_cells(r) for r in slowest])}
 <h2>Worst runs (max x-error)</h2>{_table(run_header, [run_cells(r) for r in worst])}
 <h2>Figures</h2>{"".join(_embed(p) for p in pngs)}

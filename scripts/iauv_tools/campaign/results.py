@@ -1,5 +1,5 @@
 """A campaign's results: one row per run, in Parquet (pyarrow) and CSV, and the statistics of its
-report (success rate per cell with its Wilson 95% interval, abort reasons by phase). Pure but for
+report (success rate per cell with its Wilson 95% interval, why runs failed by phase). Pure but for
 the files.
 """
 
@@ -16,6 +16,7 @@ import pyarrow.csv
 import pyarrow.parquet
 
 from iauv_tools.campaign.run import RESULT
+from iauv_tools.campaign.success import shortfalls
 
 Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
 
@@ -34,8 +35,17 @@ def wilson_interval(successes: int, runs: int, z: float = Z95) -> tuple[float, f
 
 
 def collect_rows(out: Path) -> list[dict[str, Any]]:
-    """Every finished run's row under out/runs, in run order."""
-    rows = [json.loads(p.read_text()) for p in sorted((out / "runs").glob(f"*/{RESULT}"))]
+    """Every finished run's row under out/runs, in run order; a row written before success was judged
+    in the world (no `success`) is judged from its run's metrics.json."""
+    rows = []
+    for path in sorted((out / "runs").glob(f"*/{RESULT}")):
+        row = json.loads(path.read_text())
+        if "success" not in row:
+            metrics_file = path.parent / "mission" / "metrics.json"
+            metrics = json.loads(metrics_file.read_text()) if metrics_file.is_file() else {}
+            missing = shortfalls(row["outcome"], metrics)
+            row |= {"success": not missing, "shortfalls": "; ".join(missing)}
+        rows.append(row)
     return sorted(rows, key=lambda r: r["index"])
 
 
@@ -68,13 +78,13 @@ def cells(rows: list[dict[str, Any]], seed_name: str = "var_seed") -> list[dict[
         groups[tuple(json.dumps(row.get(k)) for k in keys)].append(row)
     table = []
     for key, members in sorted(groups.items()):
-        successes = sum(bool(r["completed"]) for r in members)
+        successes = sum(bool(r.get("success")) for r in members)
         low, high = wilson_interval(successes, len(members))
         table.append(
             {
                 **{k.removeprefix("var_"): json.loads(v) for k, v in zip(keys, key, strict=True)},
                 "runs": len(members),
-                "completed": successes,
+                "succeeded": successes,
                 "success_rate": successes / len(members),
                 "wilson_low": low,
                 "wilson_high": high,
@@ -87,7 +97,10 @@ def abort_reasons(rows: list[dict[str, Any]]) -> list[tuple[str, str, int]]:
     """(phase it aborted in, reason, runs), most frequent first; timeouts and errors as their own phase."""
     counts: Counter[tuple[str, str]] = Counter()
     for row in rows:
-        if row["completed"]:
+        if row.get("success"):
+            continue
+        if row["completed"]:  # COMPLETED, and yet not a success: what it lacked
+            counts[("COMPLETED", row.get("shortfalls") or "")] += 1
             continue
         phase = row["aborted_in"] or row["outcome"]
         counts[(phase, (row["reason"] or "").splitlines()[-1][:160] if row["reason"] else "")] += 1

@@ -29,6 +29,8 @@ from typing import Any
 import yaml
 from iauv_common.atomic_files import write_json_atomically, write_text_atomically
 
+from iauv_tools.campaign.success import shortfalls
+
 IAUV = Path(__file__).resolve().parents[2] / "iauv"  # this checkout's entrypoint, on every worker
 RESULT = "result.json"
 ATTEMPT = "attempt"  # host and pid of the mission under way
@@ -161,7 +163,7 @@ def run_mission(run: dict[str, Any], root: str, keep_bags: str) -> dict[str, Any
     if (folder / CANCELLED).exists():
         raise RunCancelledError(f"{folder.name}: the campaign was interrupted")
     row = result_row(run, folder, returncode, timed_out, time.monotonic() - started)
-    keep = keep_bags == "all" or (keep_bags == "failed" and row["outcome"] != "COMPLETED")
+    keep = keep_bags == "all" or (keep_bags == "failed" and not row["success"])
     if not keep and (mission / "bag").exists():
         shutil.rmtree(mission / "bag")
     row["bag"] = str((mission / "bag").relative_to(root)) if (mission / "bag").exists() else ""
@@ -197,6 +199,7 @@ def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bo
     else:
         status = "ok"
     forces = _get(metrics, "grasp", "finger_force_max")
+    missing = shortfalls(final, metrics)
     log = folder / "mission.log"
     row: dict[str, Any] = {
         "run_id": run["run_id"],
@@ -205,6 +208,8 @@ def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bo
         "status": status,
         "outcome": final,
         "completed": final == "COMPLETED",
+        "success": not missing,
+        "shortfalls": "; ".join(missing),
         "reason": outcome.get("reason") or (log.read_text()[-500:] if log.is_file() and status != "ok" else ""),
         "aborted_in": transitions[-2] if final == "ABORTED" and len(transitions) >= 2 else "",
         "returncode": returncode,
