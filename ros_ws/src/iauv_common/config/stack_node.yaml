@@ -15,3 +15,9 @@
     # IMU sample was in before the tick was answered made two lockstep runs with one seed differ.
     # false for a world whose such sensors are slower than the ticks (a tick would wait for nothing).
     wait_for_sensors: true
+    # Lockstep: a tick whose only missing inputs are such sensor samples this long after its joint_states
+    # is answered with the newest samples there are, and the node says so. Sensor data is best effort and
+    # a sample can be lost on its way (on a machine running two missions and a test suite, a tick-0
+    # fingertip force never came, and the gripper waited until the simulator gave up on it after 10 s);
+    # 0.5 s is far beyond any sample's transit and below the simulator's lockstep_timeout (1 s).
+    sensor_patience: 0.5

@@ -31,6 +31,9 @@ class StackNodeConfig(Schema):
         "realtime: answer with the newest inputs this long after a tick's joint_states", "s", gt=0.0, le=1.0
     )
     wait_for_sensors: bool = field("wait for the tick's sample of each sensor used at the tick rate")
+    sensor_patience: float = field(
+        "lockstep: answer without a tick's sensor sample this long after its joint_states", "s (wall)", gt=0.0
+    )
 
 
 class StackNode(LeanNode):

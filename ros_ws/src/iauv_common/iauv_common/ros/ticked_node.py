@@ -6,11 +6,12 @@ latches of robot_description (-> RobotModel) and grasp/plan_object, the mission 
 join of a camera frame's perception status and pose, and the fingertip force sensors. A subclass
 says which of them it uses, and implements answer(tick).
 
-In lockstep a tick is answered once every required input is in. In realtime (docs/interfaces.md,
-"Stepping") a tick whose inputs are not all in `answer_deadline` after its joint_states is answered
-then, with the newest inputs at or before it (`Tick.complete` is False): a controller of a free-running
-simulator answers the newest state with what it has. Sensor inputs are always the newest at or
-before the tick, so their stamps need not equal the tick's.
+In lockstep a tick is answered once every required input is in; only a sensor sample lost on its way
+(sensor data is best effort) is given up on, `sensor_patience` after the tick's joint_states. In
+realtime (docs/interfaces.md, "Stepping") a tick whose inputs are not all in `answer_deadline` after
+its joint_states is answered then, with the newest inputs at or before it (`Tick.complete` is False): a
+controller of a free-running simulator answers the newest state with what it has. Sensor inputs are
+always the newest at or before the tick, so their stamps need not equal the tick's.
 """
 
 from __future__ import annotations
@@ -102,6 +103,7 @@ class TickedNode(StackNode):
         self._perceived: dict[int, Perception] = {}  # complete, not yet handed to on_perception
         self.answered_ticks = 0
         self.late_answers = 0  # realtime: answered at the deadline with older inputs
+        self.sensor_gaps = 0  # lockstep: answered without a sensor sample that never came (sensor_patience)
         self.skipped_ticks = 0  # a newer tick came before this one could be answered
         self._sensor_notes: dict[str, list[int]] = {}  # the latest stamps of each sensor (a restart keeps some)
         # The executor handles the messages of one wait in the order of the subscriptions: latched data
@@ -122,6 +124,10 @@ class TickedNode(StackNode):
             self.stack_config.answer_deadline, self._on_deadline, clock=Clock(clock_type=ClockType.STEADY_TIME)
         )
         self._deadline.cancel()
+        self._patience = self.create_timer(
+            self.stack_config.sensor_patience, self._on_patience, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
+        self._patience.cancel()
 
     def start_ticking(
         self,
@@ -267,8 +273,8 @@ class TickedNode(StackNode):
             return
         self.joints.add(stamp, message)
         self._prune(stamp - HORIZON_NS)
-        if not self._try_answer() and self.stepping == "realtime":
-            self._deadline.reset()
+        if not self._try_answer():
+            (self._deadline if self.stepping == "realtime" else self._patience).reset()
 
     def _on_deadline(self) -> None:
         self._deadline.cancel()
@@ -277,11 +283,30 @@ class TickedNode(StackNode):
             self.late_answers += 1
             self._answer(tick, complete=False)
 
+    def _on_patience(self) -> None:
+        """Lockstep, sensor_patience after a tick's joint_states: if only sensor samples are missing,
+        they were lost on their way (nothing else would ever answer the tick): answer without them."""
+        tick = self.sync.pending()
+        missing = self.sync.missing()
+        if tick is None or not self.can_answer() or not missing:
+            self._patience.cancel()
+            return
+        if not set(missing) <= self.sync.tick_period:
+            return  # the stack's own inputs are still to come: they always do; keep waiting
+        self._patience.cancel()
+        self.sensor_gaps += 1
+        self.get_logger().warning(
+            f"tick at {tick * 1e-9:.2f} s: no sample of {', '.join(missing)} within "
+            f"{self.stack_config.sensor_patience} s; answered with the newest before it"
+        )
+        self._answer(tick, complete=True)
+
     def _try_answer(self) -> bool:
         tick = self.sync.ready()
         if tick is None or not self.can_answer():
             return False
         self._deadline.cancel()
+        self._patience.cancel()
         self._answer(tick, complete=True)
         return True
 
@@ -348,6 +373,7 @@ class TickedNode(StackNode):
             for stamp in stamps:
                 self.sync.note(name, stamp)
         self._deadline.cancel()
+        self._patience.cancel()
 
 
 def stamp_of_time(stamp: object) -> float:
