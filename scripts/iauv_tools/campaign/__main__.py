@@ -130,7 +130,7 @@ def run(arguments: argparse.Namespace) -> int:
     )
     print(f"[campaign] {spec.name}: {len(runs)} runs ({skipped} already done) on {where}; output in {out}", flush=True)
     started = time.monotonic()
-    done, completed = (
+    done, succeeded = (
         skipped,
         sum(bool(finished_result(out, r.as_dict()).get("success")) for r in runs if r not in pending),
     )
@@ -155,8 +155,8 @@ def run(arguments: argparse.Namespace) -> int:
             except Exception as error:  # the run's worker died twice (KilledWorker), or the run itself raised
                 row = error_row(out, r, error)
             done += 1
-            completed += bool(row["success"])
-            print(progress(done, len(runs), completed, started, skipped), flush=True)
+            succeeded += bool(row["success"])
+            print(progress(done, len(runs), succeeded, started, skipped), flush=True)
     except KeyboardInterrupt:
         interrupted = True
         print("[campaign] interrupted: stopping the runs under way (the finished ones are kept)", flush=True)

@@ -81,7 +81,7 @@ class VehicleControllerNode(TickedNode):
             return self.contract_version >= 2
         return mode == "stamped"
 
-    def reference(self, now: float, offset: float = 0.0, offset_rate: float = 0.0) -> VehicleState:
+    def reference(self, now: float, offset: float, offset_rate: float) -> VehicleState:
         """The path's pose and body velocity at `now` [s], moved `offset` [m] to its left at `offset_rate`
         [m/s]."""
         distance, speed, _ = self.profile.sample(now)

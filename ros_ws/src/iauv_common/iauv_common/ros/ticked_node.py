@@ -274,7 +274,10 @@ class TickedNode(StackNode):
         self.joints.add(stamp, message)
         self._prune(stamp - HORIZON_NS)
         if not self._try_answer():
-            (self._deadline if self.stepping == "realtime" else self._patience).reset()
+            if self.stepping == "realtime":
+                self._deadline.reset()
+            elif self.sync.tick_period:  # only sensor samples are ever given up on in lockstep
+                self._patience.reset()
 
     def _on_deadline(self) -> None:
         self._deadline.cancel()
