@@ -41,8 +41,11 @@ def foreign_thrust(seconds: float) -> int:
     rclpy.init(context=context)
     node = Node("intruder", context=context)
     publisher = node.create_publisher(ThrusterCommand, "/iauv/thrusters/command_stamped", RELIABLE)
+    # Matched first to the mission's two readers of the topic, the simulator and the recorder: on a loaded
+    # machine discovery alone took longer than the 3 s, and the simulator never heard the intruder.
+    matched = wait_for(lambda: publisher.get_subscription_count() >= 2, 120)
     sent = 0
-    deadline = time.monotonic() + seconds
+    deadline = time.monotonic() + seconds if matched else 0.0
     while time.monotonic() < deadline:
         message = ThrusterCommand(thrust=[50.0] * THRUSTERS)
         message.header.stamp.sec = 3600
