@@ -15,7 +15,7 @@ from pathlib import Path
 from iauv_tools.cli import build_parser
 
 REPO = Path(__file__).resolve().parents[2]
-BENCHMARKS = ["physics", "simulator_node", "perception", "bags", "mission", "realtime", "campaign"]
+BENCHMARKS = ["physics", "simulator_node", "perception", "executor", "bags", "mission", "realtime", "campaign"]
 
 
 def main(argv: list[str]) -> int:

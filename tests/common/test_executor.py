@@ -1,6 +1,7 @@
 """The lean executor (iauv_common.ros.executor): callbacks of one wait in creation order, entities added
-and destroyed while it spins, and a shutdown from another thread while it waits (which once freed the
-wait set's guard condition under rcl_wait and crashed the process)."""
+and destroyed while it spins, a shutdown from another thread while it waits (which once freed the
+wait set's guard condition under rcl_wait and crashed the process), and QoS events polled, not waited on
+at every wait."""
 
 from __future__ import annotations
 
@@ -10,15 +11,18 @@ from contextlib import suppress
 
 import pytest
 import rclpy
-from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.executor import EVENT_POLL_PERIOD, LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from rclpy.context import Context
+from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from std_msgs.msg import Int32
 
 from tests.support.ros_harness import wait_for
 
 pytestmark = pytest.mark.process
+RELIABLE_DEPTH_1 = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
 
 
 @pytest.fixture
@@ -94,4 +98,43 @@ def test_a_timer_fires_and_a_shutdown_from_another_thread_ends_the_spin_every_ti
         assert executor.shutdown(timeout_sec=5.0)
         thread.join(5.0)
         assert not thread.is_alive()
+    node.destroy_node()
+
+
+def test_a_qos_event_is_delivered_by_its_next_poll_though_nothing_else_wakes_the_executor(context: Context) -> None:
+    node = LeanNode("events", context=context)
+    incompatible: list[str] = []
+    callbacks = SubscriptionEventCallbacks(incompatible_qos=lambda _e: incompatible.append("qos"))
+    node.create_subscription(Int32, "strict", lambda _m: None, RELIABLE_DEPTH_1, event_callbacks=callbacks)
+    executor = LeanExecutor(context=context)
+    executor.add_node(node)
+    thread = _spin(executor)
+    time.sleep(2 * EVENT_POLL_PERIOD)  # the executor is idle in its wait: no message, no timer
+    node.create_publisher(Int32, "strict", qos_profile_sensor_data)  # best effort offered to a reliable reader
+    assert wait_for(lambda: incompatible)
+    executor.shutdown()
+    thread.join(5.0)
+    node.destroy_node()
+
+
+def test_waits_between_event_polls_leave_the_event_handlers_out(context: Context) -> None:
+    node = LeanNode("quiet", context=context)
+    node.create_subscription(Int32, "often", lambda _m: None, 10)
+    publisher = node.create_publisher(Int32, "often", 10)
+    executor = LeanExecutor(context=context)
+    executor.add_node(node)
+    assert wait_for(lambda: publisher.get_subscription_count() == 1)
+    (handler,) = [w for w in node.waitables if isinstance(w, EventHandler)]
+    added: list[int] = []
+    original = handler.add_to_wait_set
+    handler.add_to_wait_set = lambda wait_set: (added.append(1), original(wait_set))
+    waits = 20
+    started = time.monotonic()
+    for data in range(waits):
+        publisher.publish(Int32(data=data))
+        executor.spin_once(timeout_sec=1.0)
+    polls_due = 1 + int((time.monotonic() - started) / EVENT_POLL_PERIOD)  # the first wait, then one a period
+    assert 1 <= len(added) <= polls_due
+    assert len(added) < waits
+    executor.shutdown()
     node.destroy_node()

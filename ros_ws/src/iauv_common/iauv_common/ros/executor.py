@@ -1,18 +1,26 @@
 """A lean single-threaded executor: one wait, then every ready entity's callback, called directly.
 
 rclpy's SingleThreadedExecutor rebuilds its wait set through Python generators, wraps each callback in
-a Task and wakes itself twice after each one; on these machines that costs about 0.7 ms of CPU per
-message (`scripts/iauv bench executor`), which alone would use several cores at the stack's 100 Hz.
+a Task and wakes itself twice after each one: with the recorder's 37 subscriptions it spends about
+260 us of CPU per message, this executor about 90 us (`scripts/iauv bench executor`, each message its
+own wake-up).
 This executor waits on one rcl wait set holding every subscription, timer, service, guard condition
 and waitable of its nodes, and then handles everything that is ready in that wait, in creation order
 (so that, within a node, the messages of one tick are handled in the order their subscriptions were
 made). Callbacks run in the spinning thread; coroutine callbacks are not supported (the stack has none).
 
-The wait set, the entity lists and the in-use marks on the entities' handles are kept from one wait
-to the next and rebuilt only when the entities change (a node or an entity added or destroyed: rclpy
-wakes the executor then). A handle whose destruction is requested meanwhile is destroyed when the
-executor lets it go, at the next rebuild or at shutdown. The QoS event handlers rclpy gives every
-publisher and subscription are asked whether they are ready only when some event is.
+The wait set, the entity lists, their handles and the in-use marks on them are kept from one wait to
+the next and looked at again only after the executor was woken: rclpy wakes it whenever a node or an
+entity is added or destroyed, and a wait that finds the wake-up rebuilds (if anything changed) and
+takes what is ready with the new entities. A handle whose destruction is requested meanwhile is
+destroyed when the executor lets it go, at the next rebuild or at shutdown.
+
+QoS events (an incompatible QoS offered, say: iauv_common.ros.lean_node gives each subscription one
+handler) only ever lead to a warning, so they are waited on at most every EVENT_POLL_PERIOD, not at
+every wait: an event stays pending until taken, and a wait that leaves them out returns by their next
+poll at the latest. Adding and checking one handler per subscription at every wait cost about 70 us a
+wait with 37 subscriptions (190 us of CPU per message instead of 120, same benchmark); the recorder
+waits 12 times a tick.
 
 It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait_for_message does.
 """
@@ -20,6 +28,7 @@ It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait
 from __future__ import annotations
 
 import threading
+import time
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 
@@ -29,6 +38,8 @@ from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.subscription import Subscription
 from rclpy.utilities import timeout_sec_to_nsec
+
+EVENT_POLL_PERIOD = 0.5  # s, steady: how often the QoS event handlers are waited on
 
 
 def _run(result: object) -> None:
@@ -54,6 +65,25 @@ class _Entities:
     waitables: list  # every other waitable
     wait_set: object = None
     holds: ExitStack = field(default_factory=ExitStack)
+    # the handles to add to each wait, and each ready handle's entity (by the handle's pointer)
+    subscription_handles: list = field(default_factory=list)
+    timer_handles: list = field(default_factory=list)
+    service_handles: list = field(default_factory=list)
+    guard_handles: list = field(default_factory=list)
+    subscription_of: dict = field(default_factory=dict)
+    timer_of: dict = field(default_factory=dict)
+    service_of: dict = field(default_factory=dict)
+    guard_of: dict = field(default_factory=dict)  # the nodes' guard conditions that have a callback
+
+    def index(self, node_guards: list) -> None:
+        self.subscription_handles = [s.handle for s in self.subscriptions]
+        self.timer_handles = [t.handle for t in self.timers]
+        self.service_handles = [s.handle for s in self.services]
+        self.guard_handles = [g.handle for g in self.guards]
+        self.subscription_of = {s.handle.pointer: s for s in self.subscriptions}
+        self.timer_of = {t.handle.pointer: t for t in self.timers}
+        self.service_of = {s.handle.pointer: s for s in self.services}
+        self.guard_of = {g.handle.pointer: g for g in node_guards if g.callback is not None}
 
 
 class LeanExecutor(Executor):
@@ -61,6 +91,8 @@ class LeanExecutor(Executor):
         super().__init__(*args, **kwargs)
         self._entities: _Entities | None = None
         self._spinning = threading.Lock()  # held by the thread inside spin_once
+        self._next_event_poll = 0.0  # time.monotonic() at which the QoS events are next waited on
+        self._stale = True  # the entities may have changed since the last rebuild
 
     def _gather(self) -> tuple[tuple[int, ...], list, list, list, list, list]:
         nodes = self.get_nodes()
@@ -79,8 +111,11 @@ class LeanExecutor(Executor):
 
     def _rebuild(self) -> _Entities | None:
         """The current entities, in use, with a wait set sized for them (None if one is being destroyed)."""
+        if self._entities is not None and not self._stale:
+            return self._entities
         key, subscriptions, timers, services, guards, waitables = self._gather()
         if self._entities is not None and self._entities.key == key:
+            self._stale = False
             return self._entities
         self._release()
         events = [w for w in waitables if isinstance(w, EventHandler)]
@@ -105,7 +140,9 @@ class LeanExecutor(Executor):
             len(events) + sum(c.num_events for c in counts),
             self._context.handle,
         )
+        entities.index(guards[:-2])
         self._entities = entities
+        self._stale = False
         return entities
 
     def shutdown(self, timeout_sec: float | None = None) -> bool:
@@ -138,15 +175,23 @@ class LeanExecutor(Executor):
             return
         wait_set = e.wait_set
         wait_set.clear_entities()
-        for subscription in e.subscriptions:
-            wait_set.add_subscription(subscription.handle)
-        for timer in e.timers:
-            wait_set.add_timer(timer.handle)
-        for service in e.services:
-            wait_set.add_service(service.handle)
-        for guard in e.guards:
-            wait_set.add_guard_condition(guard.handle)
-        for waitable in (*e.events, *e.waitables):
+        add = wait_set.add_subscription
+        for handle in e.subscription_handles:
+            add(handle)
+        for handle in e.timer_handles:
+            wait_set.add_timer(handle)
+        for handle in e.service_handles:
+            wait_set.add_service(handle)
+        for handle in e.guard_handles:
+            wait_set.add_guard_condition(handle)
+        now = time.monotonic()
+        events = e.events if now >= self._next_event_poll else ()
+        if events:
+            self._next_event_poll = now + EVENT_POLL_PERIOD
+        elif e.events:
+            until_poll = self._next_event_poll - now
+            timeout_sec = until_poll if timeout_sec is None or timeout_sec < 0 else min(timeout_sec, until_poll)
+        for waitable in (*events, *e.waitables):
             waitable.add_to_wait_set(wait_set)
         wait_set.wait(timeout_sec_to_nsec(timeout_sec))
         if self._is_shutdown:
@@ -155,34 +200,40 @@ class LeanExecutor(Executor):
         if not self._context.ok():
             self._release()
             raise ExternalShutdownException()
-        ready_waitables = [w for w in (*e.events, *e.waitables) if w.is_ready(wait_set)]
-        ready_timers = set(wait_set.get_ready_entities("timer"))
-        ready_subscriptions = set(wait_set.get_ready_entities("subscription"))
-        ready_services = set(wait_set.get_ready_entities("service"))
-        ready_guards = set(wait_set.get_ready_entities("guard_condition"))
+        ready_guards = wait_set.get_ready_entities("guard_condition")
+        for pointer in ready_guards:  # a guard condition's trigger is used up by the wait that sees it
+            guard = e.guard_of.get(pointer)
+            if guard is not None:
+                guard.callback()
+        if self._guard.handle.pointer in ready_guards:
+            # rclpy wakes its executor when an entity or a node is added or destroyed: rebuild, and take
+            # what is ready then (what this wait found is still ready: data stays queued until taken)
+            self._stale = True
+            if timeout_sec != 0:
+                self._spin_once(0)
+            return
+        ready_waitables = [w for w in (*events, *e.waitables) if w.is_ready(wait_set)]
         data = [(w, w.take_data()) for w in ready_waitables]
-        for timer in e.timers:
-            if timer.handle.pointer in ready_timers and timer.handle.is_timer_ready():
+        for pointer in wait_set.get_ready_entities("timer"):  # in the order added: creation order
+            timer = e.timer_of[pointer]
+            if timer.handle.is_timer_ready():
                 timer.handle.call_timer()
                 timer.callback()
-        for subscription in e.subscriptions:
-            if subscription.handle.pointer in ready_subscriptions:
-                try:
-                    taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
-                except RuntimeError as error:
-                    raise RuntimeError(f"{subscription.topic_name}: {error}") from error
-                if taken is not None:
-                    if subscription._callback_type is Subscription.CallbackType.MessageOnly:
-                        subscription.callback(taken[0])
-                    else:
-                        subscription.callback(*taken)
-        for service in e.services:
-            if service.handle.pointer in ready_services:
-                request, header = service.handle.service_take_request(service.srv_type.Request)
-                if header is not None:
-                    service.send_response(service.callback(request, service.srv_type.Response()), header)
-        for guard in e.guards[:-2]:
-            if guard.handle.pointer in ready_guards and guard.callback is not None:
-                guard.callback()
+        for pointer in wait_set.get_ready_entities("subscription"):
+            subscription = e.subscription_of[pointer]
+            try:
+                taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
+            except RuntimeError as error:
+                raise RuntimeError(f"{subscription.topic_name}: {error}") from error
+            if taken is not None:
+                if subscription._callback_type is Subscription.CallbackType.MessageOnly:
+                    subscription.callback(taken[0])
+                else:
+                    subscription.callback(*taken)
+        for pointer in wait_set.get_ready_entities("service"):
+            service = e.service_of[pointer]
+            request, header = service.handle.service_take_request(service.srv_type.Request)
+            if header is not None:
+                service.send_response(service.callback(request, service.srv_type.Response()), header)
         for waitable, taken in data:
             _run(waitable.execute(taken))
