@@ -37,4 +37,8 @@ ideal_sensors:
 # and iauv.yaml), object (iauv_common's object.yaml: the simulator's object and perception's), navigation
 # and perception (iauv_perception's), control (iauv_control's: every controller and the sequencer),
 # sequencer (iauv_mission's), stack_node (iauv_common's: every node of the stack).
-parameters: {}
+parameters:
+  # A mission starts our own stack, which speaks contract v2: the simulator waits for its stack/ready
+  # before tick 0 in both stepping modes. (With startup: auto a free-running simulator gives a stack that
+  # has no stack/ready publisher yet startup_settle, 0.5 s, and then runs without it.)
+  simulator: {startup: handshake}

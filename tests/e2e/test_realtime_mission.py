@@ -1,6 +1,7 @@
 """A realtime mission (issue 13): the simulator runs free on the wall clock, at realtime_factor 0.25 (a
 quarter of real time: the stack's nodes need about 27 ms of CPU per 10 ms tick on 2 cores, so the
-factor leaves room on a CI machine running another job). The mission ends in one final phase with its
+factor leaves room on a CI machine running another job). It starts with the same handshake as a
+lockstep mission (the simulator waited for stack/ready). The mission ends in one final phase with its
 reason, and the timing figures (unanswered ticks, ticks answered within a period, command latency and
 age, tick jitter) are in mission.json, in metrics.json and in the summary; every thrust command the
 simulator took was finite. Nothing here asserts speed: how many ticks were answered in time is the
@@ -43,6 +44,10 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
     outcome = json.loads((out / "mission.json").read_text())
     assert outcome["stepping"] == "realtime"
     assert outcome["phase"] in ("COMPLETED", "ABORTED") and outcome["reason"], outcome
+    # the same start-up handshake as in lockstep: no side took the other for contract v1
+    logs = {name: (out / "logs" / f"{name}.log").read_text() for name in ("simulator", "stack")}
+    assert "a contract v1 stack" not in logs["simulator"]
+    assert "a contract v1 simulator" not in logs["stack"]
     print(f"realtime 0.25: {outcome['phase']} ({outcome['reason']}), timing {outcome['timing']}")
     timing = outcome["timing"]
     assert timing["ticks"] > 1000
