@@ -27,7 +27,7 @@ DURATION = 5.0  # [s] of publishing per executor
 
 PUBLISHER = textwrap.dedent(
     f"""
-    import sys, time
+    import time
     import rclpy
     from std_msgs.msg import Int32
     rclpy.init()

@@ -1,5 +1,5 @@
 """A realtime mission (issue 13): the simulator runs free on the wall clock, at realtime_factor 0.25 (a
-quarter of real time: the stack's nodes need about 27 ms of CPU per 10 ms tick on 2 cores, so the
+quarter of real time: a mission needs 24-31 ms of CPU per 10 ms tick on 2 cores, so the
 factor leaves room on a CI machine running another job). It starts with the same handshake as a
 lockstep mission (the simulator waited for stack/ready). The mission ends in one final phase with its
 reason, and the timing figures (unanswered ticks, ticks answered within a period, command latency and
