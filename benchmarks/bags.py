@@ -104,9 +104,8 @@ def replay_timing(bag: Path) -> dict[str, float]:
     receiver = subprocess.Popen(
         [sys.executable, "-c", RECEIVER, str(duration + 12.0)], stdout=subprocess.PIPE, text=True
     )
-    time.sleep(2.0)
     subprocess.run(
-        [IAUV, "replay", str(bag), "--topics", "/src/imu/data", "--delay", "2"],
+        [IAUV, "replay", str(bag), "--topics", "/src/imu/data", "--wait-for-subscribers", "--delay", "1"],
         capture_output=True,
         timeout=600,
         check=True,

@@ -1,7 +1,9 @@
 """The whole mission, lockstep, 0.25 m/s, ideal sensors, recording on: sim time / wall time and the CPU
-each process spends per tick (utime + stime from /proc, sampled while it runs, over the ticks of the
-run); then the same mission served live (`--live`) with an independent protocol client connected
-(tests/support/foxglove_client, run with node), to show what the live view costs.
+each process spends per tick (utime + stime from /proc, sampled every 0.5 s while the simulator runs,
+start-up included, over the ticks of the run), and apart from it the CPU the orchestrator spends after
+the run on the metrics and figures (it reads the whole bag); then the same mission served live
+(`--live`) with an independent protocol client connected (tests/support/foxglove_client, run with
+node), to show what the live view costs.
 """
 
 from __future__ import annotations
@@ -51,6 +53,10 @@ def cpu_seconds(pid: int) -> tuple[str, float] | None:
     return name, (int(fields[11]) + int(fields[12])) / TICKS
 
 
+def simulator_alive(cpu: dict[int, tuple[str, float]]) -> bool:
+    return any(name == "simulator" and Path(f"/proc/{pid}").exists() for pid, (name, _) in cpu.items())
+
+
 def run_mission(out: Path, live: int | None) -> dict[str, float]:
     command = [IAUV, "mission", "--speed", "0.25", "--sensors", "ideal", "--out", str(out), "--quiet"]
     if live is not None:
@@ -58,22 +64,27 @@ def run_mission(out: Path, live: int | None) -> dict[str, float]:
     started = time.monotonic()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     cpu: dict[int, tuple[str, float]] = {}
+    running: dict[int, tuple[str, float]] = {}  # the samples while the simulator ran
     while process.poll() is None:
         for pid in descendants(process.pid):
             sample = cpu_seconds(pid)
             if sample is not None:
                 cpu[pid] = sample
+        if simulator_alive(cpu):
+            running = dict(cpu)
         time.sleep(0.5)
     wall = time.monotonic() - started
     outcome = json.loads((out / "mission.json").read_text())
     ticks = max(1, outcome["timing"]["ticks"])
     per_process: dict[str, float] = defaultdict(float)
-    for name, seconds in cpu.values():
+    for name, seconds in running.values():
         per_process[name] += seconds
     figures = {
         "sim time / wall time (whole run, start-up included)": outcome["sim_time"] / wall,
         "sim time / wall time (the simulator's, stepping only)": outcome["timing"]["real_time_factor"],
         "CPU per tick, all processes [ms]": 1e3 * sum(per_process.values()) / ticks,
+        "CPU after the run, the mission's metrics and figures [s]": sum(s for _, s in cpu.values())
+        - sum(s for _, s in running.values()),
     }
     for name in ("stack", "simulator", "recorder", "live", "mission"):
         if name in per_process:

@@ -177,6 +177,11 @@ def add_replay(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--delay", type=float, default=0.5, help="wall seconds to wait after creating the publishers (default 0.5)"
     )
+    parser.add_argument(
+        "--wait-for-subscribers",
+        action="store_true",
+        help="start only once every replayed topic has a subscriber (then wait --delay)",
+    )
 
 
 def add_bag(sub: argparse._SubParsersAction) -> None:

@@ -11,10 +11,12 @@ from pathlib import Path
 import pytest
 import yaml
 from iauv_common.message_definitions import stack_typestore
+from mcap.records import Chunk
+from mcap.stream_reader import StreamReader
 from rosbags.highlevel import AnyReader
 
 from iauv_tools.bags.read import iter_messages, summarise
-from iauv_tools.bags.writer import BagWriter, NoRoomError
+from iauv_tools.bags.writer import CHUNK_SIZE, BagWriter, NoRoomError
 
 ZERO = {"sec": 0, "nsec": 0}
 QOS = [
@@ -45,7 +47,9 @@ def test_a_closed_bag_reads_back_with_rosbags_and_our_reader(tmp_path: Path) -> 
         writer.write(channel, 10**9 + k * 10**7, data)
     writer.close()
     assert sorted(p.name for p in (tmp_path / "bag").iterdir()) == ["bag_0.mcap", "metadata.yaml"]
-    metadata = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    text = (tmp_path / "bag" / "metadata.yaml").read_text()
+    assert "&" not in text and "*" not in text  # the QoS profiles' zero durations written out, as rosbag2 does
+    metadata = yaml.safe_load(text)["rosbag2_bagfile_information"]
     assert metadata["version"] == 9 and metadata["message_count"] == 20
     assert metadata["topics_with_message_count"][0]["topic_metadata"]["offered_qos_profiles"] == QOS
     with AnyReader([tmp_path / "bag"], default_typestore=stack_typestore()) as reader:
@@ -105,3 +109,25 @@ def test_a_bag_with_no_room_left_is_cut_back_to_its_last_flush_and_reads(tmp_pat
         assert sum(1 for _ in reader.messages()) == flushed
     writer.close()  # closed already: nothing more is written
     assert writer.path.stat().st_size == writer.flushed_bytes + end
+
+
+def test_a_chunk_ends_once_it_holds_chunk_size_bytes(tmp_path: Path) -> None:
+    """Camera-sized messages with small ones between them: every chunk but the last holds more than
+    CHUNK_SIZE bytes and at most one message more (two images each here; the small messages after the
+    last image make a chunk of their own), and no message is lost."""
+    writer = BagWriter(tmp_path / "bag")
+    image = writer.add_topic("/image", "std_msgs/msg/String", QOS)
+    text = writer.add_topic("/text", "std_msgs/msg/String", QOS)
+    small = strings(1)[0]
+    big = bytes(921_615)
+    for k in range(12):
+        writer.write(image, k * 10**8, big)
+        for j in range(50):
+            writer.write(text, k * 10**8 + j, small)
+    writer.close()
+    with open(tmp_path / "bag" / "bag_0.mcap", "rb") as stream:
+        chunks = [r for r in StreamReader(stream, emit_chunks=True).records if isinstance(r, Chunk)]
+    sizes = [c.uncompressed_size for c in chunks]
+    assert len(chunks) >= 6
+    assert all(CHUNK_SIZE <= size <= CHUNK_SIZE + len(big) + 64 for size in sizes[:-1]), sizes
+    assert summarise(tmp_path / "bag").topics["/text"].count == 12 * 50

@@ -195,9 +195,32 @@ def test_replay_publishes_every_message_with_its_recorded_spacing(
     long_recording: tuple[Path, dict[str, int], str],
     tmp_path: Path,
 ) -> None:
-    """Replay ten seconds' worth (--rate 6 of the 60 s bag), re-record it, compare."""
+    """Replay ten seconds' worth (--rate 6 of the 60 s bag), re-record it, compare. The replay waits for
+    its subscriber (--wait-for-subscribers): it is started first and says so, then the recorder."""
     bag, published, _ = long_recording
     again = tmp_path / "again"
+    replay = subprocess.Popen(
+        [
+            IAUV,
+            "replay",
+            str(bag),
+            "--rate",
+            "6",
+            "--wait-for-subscribers",
+            "--topics",
+            "/src/imu/data",
+            "/src/camera/image_raw",
+            "/src/mission/phase",
+            "/src/robot_description",
+            "--remap",
+            "/src/mission/phase:=/replayed/phase",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    # nothing else goes to stderr first (rcl took --remap's FROM:=TO for a rule of its own once, and warned)
+    assert replay.stderr.readline().startswith("scripts/iauv replay: waiting for a subscriber on /replayed/phase")
     recorder = subprocess.Popen(
         [
             IAUV,
@@ -213,29 +236,8 @@ def test_replay_publishes_every_message_with_its_recorded_spacing(
         stderr=subprocess.STDOUT,
         text=True,
     )
-    time.sleep(3.0)
-    replay = subprocess.run(
-        [
-            IAUV,
-            "replay",
-            str(bag),
-            "--rate",
-            "6",
-            "--delay",
-            "2",
-            "--topics",
-            "/src/imu/data",
-            "/src/camera/image_raw",
-            "/src/mission/phase",
-            "/src/robot_description",
-            "--remap",
-            "/src/mission/phase:=/replayed/phase",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert replay.returncode == 0, replay.stderr
+    _, stderr = replay.communicate(timeout=180)
+    assert replay.returncode == 0, stderr
     time.sleep(1.0)
     stop(recorder)
     summary = summarise(again)
@@ -248,4 +250,4 @@ def test_replay_publishes_every_message_with_its_recorded_spacing(
     # The recorded spacing holds: at full speed the 6000 IMU messages would take well under a second;
     # on a loaded machine the replay falls behind its schedule (it says by how much), never ahead.
     assert summary.duration_s >= 0.95 * 60.0 / 6
-    assert "lag behind schedule" in replay.stderr
+    assert "lag behind schedule" in stderr

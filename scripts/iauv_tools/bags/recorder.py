@@ -237,7 +237,7 @@ def main(argv: list[str]) -> int:
     if output.exists():
         print(f"scripts/iauv record: {output} exists already; not overwriting", file=sys.stderr)
         return 2
-    rclpy.init()
+    rclpy.init(args=[])  # the arguments are ours (argparse): none is for rcl
     recorder = Recorder(
         output, arguments.topics, arguments.all, arguments.exclude, arguments.chunk_seconds, arguments.ready_namespace
     )

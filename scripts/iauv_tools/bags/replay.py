@@ -6,9 +6,10 @@ QoS profile its recording offered (reliability, durability, depth), so latched t
 robot_description stay latched. With --clock, rosgraph_msgs/Clock carrying each message's log time is
 published just before the message whenever that time advances (the bag's own /clock is then dropped),
 so that nodes on sim time run on the bag's time. Unknown message types are reported once and skipped.
-At the end it prints how far the publications lagged their schedule (p50, p99, max). It exits with
-status 1 when it could not replay the whole bag (a file cut or damaged, no message at all), as
-`bag info` does.
+With --wait-for-subscribers it starts only once every replayed topic has a matched subscription
+(a recorder, a node under test), so that a slow subscriber misses nothing. At the end it prints how far
+the publications lagged their schedule (p50, p99, max). It exits with status 1 when it could not replay
+the whole bag (a file cut or damaged, no message at all), as `bag info` does.
 """
 
 from __future__ import annotations
@@ -89,6 +90,10 @@ class Replayer(LeanNode):
         self.clock_publisher = self.create_publisher(Clock, contract.CLOCK, 10) if clock else None
         self.last_clock_ns = -1
 
+    def without_subscribers(self) -> list[str]:
+        """The replayed topics (as published) no subscription is matched to yet."""
+        return sorted(p.topic_name for p in self.publishers_by_topic.values() if p.get_subscription_count() == 0)
+
     def publish(self, message: RecordedMessage) -> None:
         if self.clock_publisher is not None and message.log_time_ns > self.last_clock_ns:
             stamp = Time(sec=message.log_time_ns // 10**9, nanosec=message.log_time_ns % 10**9)
@@ -97,6 +102,17 @@ class Replayer(LeanNode):
         publisher = self.publishers_by_topic.get(message.topic)
         if publisher is not None:
             publisher.publish(message.data)
+
+
+def wait_for_subscribers(node: Replayer, stop: dict[str, bool]) -> None:
+    """Until every replayed topic has a matched subscription (or a stop is requested), saying once a
+    second which topics still have none."""
+    said = 0.0
+    while not stop["requested"] and (waiting := node.without_subscribers()):
+        if time.monotonic() - said >= 1.0:
+            print(f"scripts/iauv replay: waiting for a subscriber on {', '.join(waiting)}", file=sys.stderr)
+            said = time.monotonic()
+        time.sleep(0.05)
 
 
 def replay(
@@ -140,7 +156,7 @@ def main(argv: list[str]) -> int:
         wanted.discard("/clock")
     topics = {name: (summary.topics[name].msgtype, summary.topics[name].offered_qos) for name in wanted}
 
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)  # --remap FROM:=TO is ours, not rcl's
     stop = {"requested": False}
 
     def request_stop(*_: object) -> None:
@@ -152,6 +168,8 @@ def main(argv: list[str]) -> int:
     problems: list[str] = []
     total, lags = 0, []
     try:
+        if arguments.wait_for_subscribers:
+            wait_for_subscribers(node, stop)
         time.sleep(max(0.0, arguments.delay))  # let subscribers discover the publishers
         while not stop["requested"]:
             count, pass_lags = replay(node, folder, set(node.publishers_by_topic), arguments.rate, stop, problems)

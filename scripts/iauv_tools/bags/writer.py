@@ -31,19 +31,33 @@ QosDict = dict[str, Any]
 # The errors of a file system that cannot hold more: full, over quota, over the process's file size limit.
 NO_ROOM_ERRORS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG})
 END_RESERVE_BYTES = 64 * 1024  # set aside for the end of a bag cut short (the end itself takes 50 bytes)
+# A chunk is finished once it holds this much (mcap.Writer's own default). mcap.Writer builds a chunk in
+# one growing buffer and copies it twice more to finish it, so larger chunks cost more per MB: writing
+# camera-sized messages (921 kB) with 200 small ones between them took 1.7-2.6 ms/MB of CPU at 1 MiB and
+# 3.6-4.9 ms/MB at 4 MiB (this recorder's chunk size until then; the chunk ends with the first message
+# that takes it past the size, so a 1 MiB chunk holds up to two camera images).
+CHUNK_SIZE = 1024 * 1024
 
 
 class NoRoomError(OSError):
     """The bag could not grow; it was cut back to its last complete flush."""
 
 
+class BlockDumper(yaml.CSafeDumper):
+    """PyYAML's safe dumper with libyaml's C emitter (the metadata is rewritten at every flush), writing
+    a mapping used twice out twice, as rosbag2 does, instead of as an anchor and an alias."""
+
+    def ignore_aliases(self, data: object) -> bool:
+        return True
+
+
 def yaml_text(data: object) -> str:
-    """Block-style YAML, by libyaml (PyYAML's C emitter: the metadata is rewritten at every flush)."""
-    return yaml.dump(data, Dumper=yaml.CSafeDumper, default_flow_style=False, sort_keys=False)
+    """Block-style YAML without anchors."""
+    return yaml.dump(data, Dumper=BlockDumper, default_flow_style=False, sort_keys=False)
 
 
 class BagWriter:
-    def __init__(self, folder: Path, chunk_size: int = 4 * 1024 * 1024) -> None:
+    def __init__(self, folder: Path, chunk_size: int = CHUNK_SIZE) -> None:
         """Create the bag folder (it must not exist) and its .mcap file."""
         folder.mkdir(parents=True)
         self.folder = folder

@@ -42,7 +42,7 @@ def main(argv: list[str]) -> int:
     except ValueError as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2
-    rclpy.init()
+    rclpy.init(args=[])  # the arguments are ours (argparse): none is for rcl
     probe = Probe(arguments.namespace)
     executor = LeanExecutor()
     executor.add_node(probe)

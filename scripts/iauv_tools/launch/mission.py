@@ -297,7 +297,7 @@ def run(arguments: Any, console: Console) -> int:
         processes.append(node_process("iauv_sim", "simulator", "simulator", simulator_files, logs, sim_time=False))
     say(f"output in {out} (ROS_DOMAIN_ID {os.environ['ROS_DOMAIN_ID']})")
     # No rclpy signal handlers: SIGINT and SIGTERM become KeyboardInterrupt here (main).
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # the monitor's sim time is the phases' stamps
+    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)  # the monitor's sim time is the phases' stamps
     monitor = MissionMonitor()
     executor = LeanExecutor()
     executor.add_node(monitor)

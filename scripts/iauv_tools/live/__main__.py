@@ -30,7 +30,7 @@ def main(argv: list[str]) -> int:
     interest = ClientInterest()
     server = foxglove.start_server(name="iauv", host=arguments.host, port=arguments.port, server_listener=interest)
     print(f"[live] serving the graph on ws://{arguments.host}:{server.port} (Foxglove: Open connection)", flush=True)
-    rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    rclpy.init(args=[], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     bridge = LiveBridge(server, interest, arguments.image_rate)
     bridge.set_parameters([Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
     executor = LeanExecutor()
