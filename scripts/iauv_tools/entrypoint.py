@@ -7,9 +7,12 @@ import subprocess
 import sys
 from pathlib import Path
 
-from iauv_tools import cli, environment
+from iauv_tools import cli, environment, shared_memory
 from iauv_tools.domains import acquire_domain_id
 
+# Subcommands that say when they removed the shared memory of Fast DDS processes that are gone (every
+# subcommand removes it; these say so in their logs).
+REPORT_SHARED_MEMORY = {"test", "mission", "campaign"}
 # Subcommands whose implementation is a module run by the venv's interpreter.
 MODULE_COMMANDS = {
     "mission": "iauv_tools.launch.mission",
@@ -84,6 +87,14 @@ def main(argv: list[str]) -> int:
         return fail(f"set-up failed: {error}", code=1)
     except KeyboardInterrupt:
         return fail("set-up interrupted; the next call redoes what was left half-done", code=130)
+    removed = shared_memory.remove_stale_segments()
+    if removed and arguments.command in REPORT_SHARED_MEMORY:
+        print(
+            f"[iauv] removed {removed} Fast DDS shared-memory segments of processes that are gone "
+            f"({shared_memory.SHARED_MEMORY})",
+            file=sys.stderr,
+            flush=True,
+        )
     if arguments.command == "test":
         return run_tests(arguments.pytest_args, env.variables, env.python)
     if arguments.command == "exec":
