@@ -54,3 +54,16 @@ def test_the_report_gives_the_rate_cells_aborts_and_figures_of_the_rows(tmp_path
     figures = {p.name for p in (tmp_path / "figures").iterdir()}
     assert {"success_speed_current.png", "x_error_and_lift_per_speed.png", "outcome_by_speed.png"} <= figures
     assert page.count("data:image/png;base64,") == len(figures)
+
+
+def test_a_campaign_of_cases_shows_the_variable_a_case_leaves_out_as_the_default(tmp_path: Path) -> None:
+    table = rows()
+    cases = [{"var_mass": 0.9}, {"var_mass": 1.1}, {"var_damping": 1.5}, {"var_damping": 0.7}]
+    for row, case in zip(table, cases, strict=True):
+        row.update(case)
+    write_tables(tmp_path, table)
+    page = write_campaign_report(tmp_path, "cases").read_text()
+    assert "<td>default</td><td>0.9</td>" in page  # damping left out, mass 0.9
+    assert "<td>1.5</td><td>default</td>" in page
+    figures = {p.name for p in (tmp_path / "figures").iterdir()}
+    assert {"outcome_by_mass.png", "outcome_by_damping.png"} <= figures

@@ -68,13 +68,49 @@ def test_variables_set_the_simulators_parameters_from_its_defaults() -> None:
     assert run.config["mission"] == {"post_completion_time": 1.0}
 
 
+def test_cases_vary_one_variable_at_a_time_over_every_cell() -> None:
+    spec = {
+        "name": "one at a time",
+        "grid": {"seed": [1, 2], "speed": [0.25]},
+        "cases": [{"mass": 0.9}, {"damping": 1.5}, {"added_mass": 1.2, "contact_stiffness": 20.0}],
+    }
+    runs = expand(load_spec(spec, "o.yaml"), DEFAULTS)
+    assert [r.variables for r in runs[:3]] == [
+        {"seed": 1, "speed": 0.25, "mass": 0.9},
+        {"seed": 1, "speed": 0.25, "damping": 1.5},
+        {"seed": 1, "speed": 0.25, "added_mass": 1.2, "contact_stiffness": 20.0},
+    ]
+    assert len(runs) == 6 and runs[3].variables["seed"] == 2
+    errors = [r.config["parameters"]["simulator"]["scenario"]["model_error"] for r in runs[:2]]
+    assert errors == [{"mass": 0.9}, {"damping": 1.5}]
+    assert runs[2].config["parameters"]["simulator"]["robot"]["contact"]["stiffness"] == pytest.approx(
+        20.0 * DEFAULTS["robot"]["contact"]["stiffness"]
+    )
+
+
 @pytest.mark.parametrize(
     ("spec", "message"),
     [
         ({"name": "x", "grid": {"sped": [0.1]}}, "grid.sped: unknown key; did you mean speed?"),
         ({"name": "x", "grid": {"speed": ["fast"]}}, "grid.speed.0: input should be a valid number"),
         ({"name": "x", "grid": {"speed": []}}, "grid.speed: list should have at least 1 item"),
-        ({"name": "x", "grid": {}}, "grid: empty, and no draws: the campaign has no run"),
+        ({"name": "x", "grid": {}}, "grid: empty, and no cases or draws: the campaign has no run"),
+        ({"name": "x", "grid": {"seed": [1]}, "cases": [{"mas": 0.9}]}, "cases.0.mas: unknown key; did you mean mass?"),
+        (
+            {"name": "x", "grid": {"seed": [1]}, "cases": [{"mass": -1.0}]},
+            "cases.0.mass: input should be greater than 0",
+        ),
+        ({"name": "x", "grid": {"seed": [1]}, "cases": [{}]}, "cases.0: empty"),
+        ({"name": "x", "grid": {"mass": [1.1]}, "cases": [{"mass": 0.9}]}, "cases.0.mass: also in the grid"),
+        (
+            {
+                "name": "x",
+                "grid": {"seed": [1]},
+                "cases": [{"damping": 2.0}, {"object_offset": [0.1, 0.0]}],
+                "draws": {"count": 2, "seed": 1, "object_offset_x": [0.0, 0.1]},
+            },
+            "cases.1.object_offset: also in the draws",
+        ),
         ({"name": "x", "grid": {"speed": [0.1, 0.1]}}, "two runs have the same variables"),
         (
             {"name": "x", "grid": {"seed": [1]}, "draws": {"count": 2, "seed": 1, "mass": [2.0, 1.0]}},

@@ -87,7 +87,8 @@ def figure_outcome_by_variable(rows: list[dict[str, Any]], variable: str, path: 
     groups: dict[str, list[dict[str, Any]]] = defaultdict(list)
     for row in rows:
         groups[json.dumps(row.get(variable))].append(row)
-    keys = sorted(groups, key=lambda k: (isinstance(json.loads(k), str), json.loads(k)))
+    # runs of other cases leave the variable out (None, "default"): first, then strings after numbers
+    keys = sorted(groups, key=lambda k: (json.loads(k) is not None, isinstance(json.loads(k), str), json.loads(k)))
     rates, lows, highs = [], [], []
     for key in keys:
         done, n = sum(bool(r.get("success")) for r in groups[key]), len(groups[key])
@@ -97,11 +98,19 @@ def figure_outcome_by_variable(rows: list[dict[str, Any]], variable: str, path: 
         highs.append(high - done / n)
     figure, axes = plt.subplots(figsize=(1.5 + 0.9 * len(keys), 3.2))
     axes.bar(range(len(keys)), rates, yerr=[lows, highs], capsize=4, color="tab:blue")
-    axes.set_xticks(range(len(keys)), [json.loads(k) if isinstance(json.loads(k), str) else k for k in keys])
+    axes.set_xticks(range(len(keys)), [_value_text(json.loads(k)) for k in keys])
     axes.set_ylim(0, 1.05)
     axes.set_xlabel(variable.removeprefix("var_"))
     axes.set_ylabel("success rate (Wilson 95%)")
     return _save(figure, path)
+
+
+def _value_text(value: Any) -> str:
+    """A variable's value as a cell or a tick shows it; a run that leaves it out (another case) has the
+    mission's default."""
+    if value is None:
+        return "default"
+    return value if isinstance(value, str) else json.dumps(value)
 
 
 def _table(header: list[str], body: list[list[str]]) -> str:
@@ -136,7 +145,7 @@ def write_campaign_report(out: Path, name: str | None = None) -> Path:
     completed = sum(bool(r["completed"]) for r in rows)
     low, high = wilson_interval(done, len(rows))
     cell_rows = [
-        [html.escape(json.dumps(c[k])) for k in keys]
+        [html.escape(_value_text(c[k])) for k in keys]
         + [
             f"{c['succeeded']}/{c['runs']}",
             f"{c['success_rate']:.0%}",

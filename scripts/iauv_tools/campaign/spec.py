@@ -1,9 +1,11 @@
 """A campaign's spec and the runs it stands for. Pure.
 
-A spec (YAML) names a grid, whose every combination is a cell, and optionally random draws: `count`
-draws from the given ranges, with a generator of their own (`draws.seed`), each combined with every
-cell. Each run is written down in full: its variables, the `scripts/iauv mission` arguments and the
-`--config` override they make. The same spec always gives the same runs, in the same order, with the
+A spec (YAML) names a grid, whose every combination is a cell, optionally cases: sets of variables
+with one value each, each combined with every cell (one factor at a time: `{mass: 0.9}`, then
+`{damping: 1.5}`, ...), and optionally random draws: `count` draws from the given ranges, with a
+generator of their own (`draws.seed`), each combined with every cell and case. Each run is written
+down in full: its variables, the `scripts/iauv mission` arguments and the `--config` override they
+make. The same spec always gives the same runs, in the same order, with the
 same ids (so `--resume` knows what is done).
 
 Variables and what they set (the simulator's parameters, docs/parameters.md):
@@ -90,6 +92,9 @@ class Draws(Schema):
 class CampaignSpec(Schema):
     name: str = Field(..., min_length=1, description="the campaign's name, in its report")
     grid: Grid
+    cases: list[dict[str, Any]] | None = Field(
+        None, description="sets of variables, one value each, each combined with every cell (checked as the grid's)"
+    )
     draws: Draws | None = None
     config: dict[str, Any] | None = Field(None, description="a --config override for every run")
     wall_timeout_factor: float = Field(20.0, gt=0.0, description="a run's wall timeout per second of sim time")
@@ -123,9 +128,33 @@ def load_spec(values: Any, source: str) -> CampaignSpec:
     if not isinstance(values, dict):
         raise ConfigurationError([f"{source}: expected a mapping with name, grid and optionally draws, config"])
     spec = validated(CampaignSpec, values, "")
-    if all(v is None for v in spec.grid.__dict__.values()) and spec.draws is None:
-        raise ConfigurationError(["grid: empty, and no draws: the campaign has no run"])
+    if all(v is None for v in spec.grid.__dict__.values()) and spec.draws is None and not spec.cases:
+        raise ConfigurationError(["grid: empty, and no cases or draws: the campaign has no run"])
+    problems = [problem for index, case in enumerate(spec.cases or []) for problem in _case_problems(spec, index, case)]
+    if problems:
+        raise ConfigurationError(problems)
     return spec
+
+
+def _case_problems(spec: CampaignSpec, index: int, case: dict[str, Any]) -> list[str]:
+    """What is wrong with one case: its values checked as one-value lists of the grid, and no variable
+    that the grid or the draws also set."""
+    where = f"cases.{index}"
+    if not case:
+        return [f"{where}: empty"]
+    try:
+        validated(Grid, {name: [value] for name, value in case.items()}, where)
+    except ConfigurationError as error:
+        return [problem.replace(".0:", ":", 1) for problem in error.problems]
+    drawn = set(spec.draws.ranges()) if spec.draws is not None else set()
+    if "object_offset_x" in drawn or "object_offset_y" in drawn:
+        drawn.add("object_offset")
+    if "current_speed" in drawn:
+        drawn.add("current")
+    grid = {name for name, values in spec.grid.__dict__.items() if values is not None}
+    return [
+        f"{where}.{name}: also in the {'grid' if name in grid else 'draws'}" for name in case if name in grid | drawn
+    ]
 
 
 def _draw(draws: Draws) -> list[dict[str, Any]]:
@@ -190,17 +219,18 @@ def _scaled_sigmas(tree: dict[str, Any], scale: float) -> dict[str, Any]:
 
 
 def expand(spec: CampaignSpec, simulator_defaults: dict[str, Any]) -> list[RunSpec]:
-    """Every run of the spec: each cell of the grid times each draw (the grid alone without draws)."""
+    """Every run of the spec: each cell of the grid times each case times each draw."""
     grid = {k: v for k, v in spec.grid.__dict__.items() if v is not None}
     names = sorted(grid)
     cells = [dict(zip(names, values, strict=True)) for values in itertools.product(*(grid[n] for n in names))]
+    cases = spec.cases or [{}]
     draws = _draw(spec.draws) if spec.draws is not None else [{}]
     timeout = spec.wall_timeout_factor * spec.expected_duration
     given = ((spec.config or {}).get("parameters") or {}).get("simulator") or {}
     defaults = merge(simulator_defaults, given)
     runs = []
-    for index, (cell, drawn) in enumerate(itertools.product(cells, draws)):
-        variables = {**cell, **drawn}
+    for index, (cell, case, drawn) in enumerate(itertools.product(cells, cases, draws)):
+        variables = {**cell, **case, **drawn}
         if "speed" in cell and "speed" in drawn:
             raise ConfigurationError(["speed: in both grid and draws"])
         arguments: list[str] = []
@@ -214,5 +244,5 @@ def expand(spec: CampaignSpec, simulator_defaults: dict[str, Any]) -> list[RunSp
         runs.append(RunSpec(_run_id(variables), index, variables, tuple(arguments), config, timeout))
     ids = [r.run_id for r in runs]
     if len(set(ids)) != len(ids):
-        raise ConfigurationError(["grid/draws: two runs have the same variables (a value repeated in a list?)"])
+        raise ConfigurationError(["grid/cases/draws: two runs have the same variables (a value repeated?)"])
     return runs
