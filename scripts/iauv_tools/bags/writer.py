@@ -35,7 +35,9 @@ END_RESERVE_BYTES = 64 * 1024  # set aside for the end of a bag cut short (the e
 # one growing buffer and copies it twice more to finish it, so larger chunks cost more per MB: writing
 # camera-sized messages (921 kB) with 200 small ones between them took 1.7-2.6 ms/MB of CPU at 1 MiB and
 # 3.6-4.9 ms/MB at 4 MiB (this recorder's chunk size until then; the chunk ends with the first message
-# that takes it past the size, so a 1 MiB chunk holds up to two camera images).
+# that takes it past the size, so a 1 MiB chunk holds up to two camera images). In the whole recorder
+# (`scripts/iauv bench bags`, alternated runs) that is 9.9-10.9 ms/MB against 11.0-12.1: the writing is
+# a small part of what the recorder spends.
 CHUNK_SIZE = 1024 * 1024
 
 
