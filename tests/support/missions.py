@@ -61,10 +61,14 @@ def phase_start(transitions: list[dict[str, Any]], phase: str) -> float:
 
 def palm_offset_from_the_axis(out: Path, at: float) -> float:
     """Horizontal distance [m] of the true palm (on the hand's axis) from the object's true axis at sim
-    time `at` [s], from the bag's ground truth and joint_states."""
+    time `at` [s], from the bag's ground truth and joint_states. The series' times count from the bag's
+    first ground truth, which is not sim time 0 when the recorder missed the first ticks (it once did,
+    by 0.52 s, and the offset was taken half a second late)."""
     series = load_series(out / "bag")
     robot = RobotModel(series.robot_description)
-    k = int(np.searchsorted(series.joint_time, at))
+    since_start = at - series.start_ns * 1e-9
+    k = int(np.searchsorted(series.joint_time, since_start - 1e-6))
+    assert k < len(series.joint_time) and abs(series.joint_time[k] - since_start) < 0.006, f"no joint_states at {at} s"
     q = robot.configuration(dict(zip(series.joint_names, series.joint_positions[k], strict=True)))
     when = series.joint_time[k : k + 1]
     vehicle, obj = series.vehicle.at(when), series.object.at(when)
