@@ -146,11 +146,7 @@ def _case_problems(spec: CampaignSpec, index: int, case: dict[str, Any]) -> list
         validated(Grid, {name: [value] for name, value in case.items()}, where)
     except ConfigurationError as error:
         return [problem.replace(".0:", ":", 1) for problem in error.problems]
-    drawn = set(spec.draws.ranges()) if spec.draws is not None else set()
-    if "object_offset_x" in drawn or "object_offset_y" in drawn:
-        drawn.add("object_offset")
-    if "current_speed" in drawn:
-        drawn.add("current")
+    drawn = set(_draw(spec.draws)[0]) if spec.draws is not None else set()  # the variables a draw sets
     grid = {name for name, values in spec.grid.__dict__.items() if values is not None}
     return [
         f"{where}.{name}: also in the {'grid' if name in grid else 'draws'}" for name in case if name in grid | drawn
