@@ -14,7 +14,7 @@ from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
 from iauv_common.geodesy import geodetic_to_local
 from iauv_common.geometry import homogeneous, quaternion_to_matrix
 from iauv_common.robot_model import RobotModel
-from iauv_common.ros.qos import LATCHED
+from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
@@ -317,6 +317,30 @@ def test_the_simulator_waits_for_the_stacks_handshake_and_publishes_its_info() -
         (info,) = recorder.get("simulator/info")
         assert info.contract_version == 2 and info.stepping == "lockstep" and info.control_period_ns == 10_000_000
         assert {"/iauv/joint_states", "/iauv/imu/data", "/iauv/ground_truth/odom"} <= set(info.published_topics)
+
+
+def test_the_first_tick_waits_until_the_graph_shows_each_recorder_on_the_topics_it_records() -> None:
+    """A recorder that says it records joint_states (its node_ready) but that the graph does not show
+    subscribed yet holds tick 0 back, so that the bag does not lose the first ticks (the graph can lag
+    the recorder's own view of its subscriptions); once it subscribes, it gets tick 0."""
+    with harness() as h:
+        simulator = h.simulator(startup="handshake")
+        h.add(StubController(thrust=[0.0] * 6, context=h.context, namespace="iauv", stamped=True))
+        announcer = h.add(Recorder(h.context, {}, namespace="announcer"))
+        node_ready = announcer.create_publisher(Readiness, "/iauv/stack/node_ready", LATCHED_PER_PUBLISHER)
+        ready = announcer.create_publisher(Readiness, "/iauv/stack/ready", LATCHED)
+        node_ready.publish(Readiness(node="/iauv/test_recorder", ready=True, recorded_topics=["/iauv/joint_states"]))
+        assert wait_for(lambda: "/iauv/test_recorder" in simulator.recorded)
+        ready.publish(Readiness(node="stack", ready=True))
+        thread = threading.Thread(target=simulator.run, kwargs={"until": 0.3}, daemon=True)
+        thread.start()
+        wait_for(lambda: False, timeout=1.0)
+        assert simulator.tick == 0  # the recorder it was told of is not subscribed
+        recorder = h.add(Recorder(h.context, {"joint_states": (JointState, RELIABLE)}))
+        thread.join(60.0)
+        assert simulator.tick == 30
+        assert wait_for(lambda: len(recorder.get("joint_states")) == 30)
+        assert stamp_ns(recorder.get("joint_states")[0]) == 0
 
 
 def drive_with_stray_publishers(stray: bool) -> tuple[np.ndarray, dict, dict]:

@@ -27,11 +27,12 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.conversions import odometry, stamp_of, to_stamp, transform_of_matrix, transform_stamped
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
-from iauv_common.ros.qos import LATCHED, RELIABLE, SENSOR
+from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER, RELIABLE, SENSOR
 from iauv_common.ros.spinning import report_configuration_error, spin_in_background
 from iauv_common.validation import ConfigurationError
 from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException
+from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, FluidPressure, Image, Imu, JointState, NavSatFix
 from std_msgs.msg import Float64MultiArray, String
@@ -109,6 +110,7 @@ class Simulator(LeanNode):
         self.hold: dict[str, np.ndarray] = {}  # joint positions an actuator in its safe state holds
         self.tick = 0
         self.stack_ready: Readiness | None = None
+        self.recorded: dict[str, frozenset[str]] = {}  # a recorder's node name -> the topics it records
         self.stop_requested = threading.Event()
         self.last_diagnostics = (time.monotonic(), 0)
         self.warned_publishers: set[str] = set()
@@ -143,6 +145,7 @@ class Simulator(LeanNode):
         self.create_subscription(JointState, contract.ARM_COMMAND, self.on_arm, RELIABLE)
         self.create_subscription(JointState, contract.GRIPPER_COMMAND, self.on_gripper, RELIABLE)
         self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
+        self.create_subscription(Readiness, contract.NODE_READY, self.on_node_ready, LATCHED_PER_PUBLISHER)
         self.description_pub.publish(String(data=self.model.description.urdf))
         self.simulator_info_pub.publish(self.simulator_info())
         self.tf_static_pub.publish(self.static_transforms())
@@ -223,6 +226,10 @@ class Simulator(LeanNode):
 
     def on_stack_ready(self, message: Readiness) -> None:
         self.stack_ready = message
+
+    def on_node_ready(self, message: Readiness) -> None:
+        if message.recorded_topics:
+            self.recorded[message.node] = frozenset(message.recorded_topics)
 
     # -- publishing one tick ---------------------------------------------------------------------
     def sensor_stamp(self, now: int) -> int:
@@ -437,22 +444,27 @@ class Simulator(LeanNode):
 
     def wait_for_matching(self, timeout: float = 5.0) -> None:
         """Before tick 0: until each publisher has matched every subscriber the graph shows for its
-        topic. A reader matches a writer a little before the writer matches the reader, and a best-effort
-        sample sent in between is lost: the stack's first fingertip forces once were, and tick 0 waited
-        a second for them."""
+        topic, and the graph shows every recorder that says it records the topic. A reader matches a
+        writer a little before the writer matches the reader, and a sample sent in between is lost to
+        it: the stack's first fingertip forces once were, and tick 0 waited a second for them. The graph
+        can lag as well: a recorder ready on its side once lost the first 0.52 s of four topics."""
         deadline = time.monotonic() + timeout
         while self.context.ok() and not self.stop_requested.is_set():
-            behind = [
-                p.topic_name
-                for p in self.publishers
-                if p.get_subscription_count() < self.count_subscribers(p.topic_name)
-            ]
+            behind = [p.topic_name for p in self.publishers if not self.matched_everyone(p.topic_name, p)]
             if not behind:
                 return
             if time.monotonic() > deadline:
                 self.get_logger().warning(f"starting with readers not matched yet on {', '.join(sorted(behind))}")
                 return
             time.sleep(0.01)
+
+    def matched_everyone(self, topic: str, publisher: Publisher) -> bool:
+        """Whether `publisher` has matched every reader of `topic` the graph shows and the recorders name."""
+        readers = self.get_subscriptions_info_by_topic(topic)
+        if publisher.get_subscription_count() < len(readers):
+            return False
+        names = {"/".join((r.node_namespace.rstrip("/"), r.node_name)) for r in readers}
+        return all(node in names for node, topics in self.recorded.items() if topic in topics)
 
     def apply(self, now: int, commands: dict[str, np.ndarray | None]) -> None:
         """The tick's commands, or the safe state of an actuator that has none."""
