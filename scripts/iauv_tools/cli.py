@@ -242,6 +242,12 @@ def add_campaign_report(sub: argparse._SubParsersAction) -> None:
         description="Write report.html and the figures of a campaign folder from its results.parquet.",
     )
     parser.add_argument("directory", help="a campaign output folder")
+    parser.add_argument(
+        "--publish",
+        metavar="DEST",
+        help="write report.html, figures/ and results.csv into DEST instead (a repository's "
+        "campaigns/reports/NAME), the runs named without links to their folders, which stay behind",
+    )
 
 
 def add_conformance(sub: argparse._SubParsersAction) -> None:

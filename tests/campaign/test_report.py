@@ -67,3 +67,14 @@ def test_a_campaign_of_cases_shows_the_variable_a_case_leaves_out_as_the_default
     assert "<td>1.5</td><td>default</td>" in page
     figures = {p.name for p in (tmp_path / "figures").iterdir()}
     assert {"outcome_by_mass.png", "outcome_by_damping.png"} <= figures
+
+
+def test_a_published_report_goes_with_its_table_and_figures_and_links_no_run_folder(tmp_path: Path) -> None:
+    campaign, published = tmp_path / "campaign", tmp_path / "reports" / "test"
+    campaign.mkdir()
+    write_tables(campaign, rows())
+    page = write_campaign_report(campaign, "test", publish=published).read_text()
+    assert "4 runs, 2 succeeded" in page and "href=" not in page and "<td>r3</td>" in page
+    assert (published / "results.csv").read_text() == (campaign / "results.csv").read_text()
+    assert {p.name for p in (published / "figures").iterdir()} >= {"success_speed_current.png"}
+    assert not (campaign / "report.html").exists() and not (campaign / "figures").exists()

@@ -1,9 +1,11 @@
-"""`scripts/iauv campaign-report DIR`: the report of a campaign from its results.parquet.
+"""`scripts/iauv campaign-report DIR [--publish DEST]`: the report of a campaign from its results.parquet.
 
 A self-contained report.html (figures embedded) beside the PNGs in DIR/figures: success rate per
 cell with its Wilson 95% interval, abort reasons by the phase they came in, the slowest and the worst
 runs with links to their folders, and figures: success over speed x current (heat map), the
 distributions of the max x-error and of the lift per speed, and the outcome over each swept variable.
+With --publish the report goes to DEST instead (a repository's campaigns/reports/NAME): report.html,
+figures/ and results.csv, the runs named without links, since their folders stay behind in DIR.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import base64
 import html
 import json
 import math
+import shutil
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -129,12 +132,15 @@ def _embed(path: Path) -> str:
     return f"<figure>{image}<figcaption>{path.name}</figcaption></figure>"
 
 
-def write_campaign_report(out: Path, name: str | None = None) -> Path:
+def write_campaign_report(out: Path, name: str | None = None, publish: Path | None = None) -> Path:
+    """The report of the campaign folder `out`, written there, or into `publish` with results.csv and
+    without links to the run folders."""
     rows = read_table(out)
     if not rows:
         raise ValueError(f"{out}: no runs in results.parquet")
-    figures = out / "figures"
-    figures.mkdir(exist_ok=True)
+    into = publish or out
+    figures = into / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
     pngs = [figure_heat_map(rows, figures / "success_speed_current.png")]
     pngs.append(figure_distributions(rows, figures / "x_error_and_lift_per_speed.png"))
     for variable in swept_variables(rows):
@@ -156,6 +162,8 @@ def write_campaign_report(out: Path, name: str | None = None) -> Path:
     aborts = [[html.escape(p), html.escape(r), str(n)] for p, r, n in abort_reasons(rows)]
 
     def link(row: dict[str, Any]) -> str:
+        if publish is not None:
+            return html.escape(row["run_id"])
         return f'<a href="{html.escape(row["folder"])}">{html.escape(row["run_id"])}</a>'
 
     slowest = sorted(rows, key=lambda r: -(r["wall_time"] or 0.0))[:5]
@@ -189,19 +197,22 @@ fingertip forces within their limit.</p>
 <h2>Worst runs (max x-error)</h2>{_table(run_header, [run_cells(r) for r in worst])}
 <h2>Figures</h2>{"".join(_embed(p) for p in pngs)}
 </body></html>"""
-    path = out / "report.html"
+    path = into / "report.html"
     write_text_atomically(path, page)
+    if publish is not None:
+        shutil.copyfile(out / "results.csv", publish / "results.csv")
     return path
 
 
 def main(argv: list[str]) -> int:
-    directory = Path(build_parser().parse_args(["campaign-report", *argv]).directory)
+    arguments = build_parser().parse_args(["campaign-report", *argv])
+    directory = Path(arguments.directory)
     if not (directory / "results.parquet").is_file():
         print(f"scripts/iauv campaign-report: error: {directory} has no results.parquet", file=sys.stderr)
         return 2
     spec = directory / "campaign.json"
     name = json.loads(spec.read_text())["name"] if spec.is_file() else None
-    print(write_campaign_report(directory, name))
+    print(write_campaign_report(directory, name, Path(arguments.publish) if arguments.publish else None))
     return 0
 
 
