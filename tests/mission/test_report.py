@@ -1,5 +1,6 @@
 """The report's context (iauv_mission.report): a run's own parameters first (issue 12: the report read
-the package default acceleration time, not the run's), then the packages' defaults; where the bag is."""
+the package default acceleration time, not the run's), then the packages' defaults; where the bag is;
+what a bag lost of the mission's start."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from pathlib import Path
 import pytest
 from iauv_common.parameter_files import merge
 from iauv_mission.report import analysis_end_ns, bag_of, mission_context
-from iauv_mission.report.metrics import forward_speed_text
+from iauv_mission.report.metrics import forward_speed_text, start_warnings
 
 from iauv_tools.launch.mission_config import parameter_file
 from tests.support import configuration
@@ -57,3 +58,13 @@ def test_a_mission_that_ended_before_cruising_says_so_instead_of_nan() -> None:
     assert forward_speed_text(short) == "forward speed: the mission ended before the acceleration to 0.25 m/s did"
     cruising = {"cruise_speed": 0.25, "min_speed_after_acceleration": 0.24, "min_speed_ratio": 0.96}
     assert forward_speed_text(cruising) == "forward speed after the acceleration >= 0.240 m/s (96% of 0.25)"
+
+
+def test_a_bag_that_lost_the_first_ticks_or_their_ground_truth_says_so() -> None:
+    """A recorder once missed the first 0.52 s of joint_states and ground truth alike: the gap between
+    the two was nil, and only the first tick's own time (tick 0 is at t = 0) shows it."""
+    assert start_warnings(0, 0) == [] and start_warnings(10_000_000, 20_000_000) == []
+    (lost_both,) = start_warnings(520_000_000, 520_000_000)
+    assert "first tick (joint_states) is at 0.52 s, not 0" in lost_both
+    (lost_truth,) = start_warnings(0, 300_000_000)
+    assert lost_truth.startswith("ground truth starts at 0.30 s")

@@ -23,7 +23,7 @@ AXES = ["x", "y", "z", "roll", "pitch", "yaw"]
 HELD_WINDOW = 2.0  # [s] at the end over which a held object stays put in the hand
 HELD_DRIFT = 0.01  # [m] it may move this much relative to the palm meanwhile
 OFF_THE_FLOOR = 0.01  # [m] and be at least this far above where it lay
-GROUND_TRUTH_START = 0.05  # [s] a bag whose ground truth begins later lost the start of the mission
+RECORDING_START = 0.05  # [s] a bag whose first tick, or its ground truth, begins later lost the start
 
 
 @dataclass(frozen=True)
@@ -101,6 +101,25 @@ def estimate_errors(series: MissionSeries) -> np.ndarray:
     return np.array(errors)
 
 
+def start_warnings(first_tick_ns: int, ground_truth_start_ns: int) -> list[str]:
+    """What a bag lost of the mission's start: tick 0 is at t = 0, also after a restart
+    (docs/interfaces.md, "Ticks and stamps", "Restarts"), and ground truth comes with every tick.
+    first_tick_ns: the bag's first joint_states [ns of sim time]; ground_truth_start_ns: its first
+    ground_truth/odom [ns]."""
+    lines = []
+    if first_tick_ns * 1e-9 > RECORDING_START:
+        lines.append(
+            f"the bag's first tick (joint_states) is at {first_tick_ns * 1e-9:.2f} s, not 0: "
+            "the recording lost the start of the mission"
+        )
+    gap = (ground_truth_start_ns - first_tick_ns) * 1e-9
+    if gap > RECORDING_START:
+        lines.append(
+            f"ground truth starts at {gap:.2f} s: the bag lost the start of the mission; the figures begin there"
+        )
+    return lines
+
+
 def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str, Any]:
     end = float(series.vehicle.time[-1])
     start = phase_start(series, "NAVIGATION") or 0.0
@@ -114,13 +133,8 @@ def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str,
         "final_reason": outcome.get("reason", series.phases[-1][2] if series.phases else ""),
         "bag_final_phase": bag_phase,
         "counts": series.counts,
-        "warnings": [],
+        "warnings": start_warnings(series.first_tick_ns, series.start_ns),
     }
-    start_gap = (series.start_ns - series.first_tick_ns) * 1e-9
-    if start_gap > GROUND_TRUTH_START:
-        metrics["warnings"].append(
-            f"ground truth starts at {start_gap:.2f} s: the bag lost the start of the mission; the figures begin there"
-        )
     if "timing" in outcome:
         metrics["timing"] = outcome["timing"]
     # The grasp: in the world, the object's height above where it lay, and whether the hand holds it.
