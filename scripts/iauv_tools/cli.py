@@ -231,6 +231,13 @@ def add_campaign(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--tls-key", help="this client's private key (tls://)")
     parser.add_argument("--resume", action="store_true", help="keep the runs already finished in --out")
     parser.add_argument(
+        "--only",
+        action="append",
+        metavar="NAME=VALUE",
+        help="run only the runs whose variable NAME has VALUE (repeatable; e.g. --only speed=0.3): part of "
+        "the campaign first, in its own folders, which a later --resume of the whole spec keeps",
+    )
+    parser.add_argument(
         "--keep-bags", choices=("failed", "all", "none"), default="failed", help="whose bags to keep (default: failed)"
     )
 

@@ -12,7 +12,7 @@ import yaml
 from iauv_common.parameter_files import package_defaults
 from iauv_common.validation import ConfigurationError
 
-from iauv_tools.campaign.spec import expand, load_spec
+from iauv_tools.campaign.spec import expand, load_spec, select_runs
 from iauv_tools.environment import REPO
 
 DEFAULTS = package_defaults("iauv_sim", "scenario") | package_defaults("iauv_sim", "iauv")
@@ -131,3 +131,19 @@ def test_every_shipped_campaign_is_valid_and_says_how_many_runs(path: Path) -> N
     assert runs and len({r.run_id for r in runs}) == len(runs)
     stated = re.search(r"(\d+) missions", path.read_text())
     assert stated is None or int(stated.group(1)) == len(runs), f"{path.name} says {stated.group(0)}"
+
+
+def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection() -> None:
+    runs = expand(load_spec(PAPER, "paper.yaml"), DEFAULTS)
+    fast_noisy = select_runs(runs, ["speed=0.25", "sensors=noisy"])
+    assert [r.variables["seed"] for r in fast_noisy] == [1, 2, 3, 4]
+    assert all(r.variables["speed"] == 0.25 and r.variables["sensors"] == "noisy" for r in fast_noisy)
+    assert {r.run_id for r in fast_noisy} <= {r.run_id for r in runs}  # the full campaign's ids and folders
+    assert select_runs(runs, []) == runs
+    with pytest.raises(ConfigurationError) as error:
+        select_runs(runs, ["speed=0.3", "current=0", "seed"])
+    assert error.value.problems == [
+        "--only speed=0.3: no run has speed = 0.3 (it takes 0.1, 0.2, 0.25)",
+        "--only current=0: no run has the variable current (they have seed, sensors, speed)",
+        "--only seed: expected NAME=VALUE",
+    ]

@@ -34,7 +34,7 @@ from iauv_tools.campaign.run import (
     variable_columns,
     wait_for_previous_attempt,
 )
-from iauv_tools.campaign.spec import RunSpec, expand, load_spec
+from iauv_tools.campaign.spec import RunSpec, expand, load_spec, select_runs
 from iauv_tools.cli import build_parser
 from iauv_tools.launch.mission_config import load_mission_config
 
@@ -89,6 +89,7 @@ def run(arguments: argparse.Namespace) -> int:
     try:
         spec = load_spec(values, str(arguments.spec))
         runs = expand(spec, simulator_defaults())
+        selected = select_runs(runs, arguments.only or [])
     except ConfigurationError as error:
         for problem in error.problems:
             print(f"{PROG}: {arguments.spec}: {problem}", file=sys.stderr)
@@ -98,7 +99,7 @@ def run(arguments: argparse.Namespace) -> int:
         return fail(f"{out} is not empty: choose another --out, or --resume the campaign in it")
     try:
         out.mkdir(parents=True, exist_ok=True)
-        check_runs(runs, out)
+        check_runs(selected, out)
     except OSError as error:
         return fail(f"{out}: {error.strerror}")
     except ConfigurationError as error:
@@ -123,16 +124,20 @@ def run(arguments: argparse.Namespace) -> int:
     write_json_atomically(
         out / "campaign.json", {"name": spec.name, "spec": values, "runs": [r.as_dict() for r in runs]}
     )
-    pending = [r for r in runs if finished_result(out, r.as_dict()) is None]
-    skipped = len(runs) - len(pending)
+    pending = [r for r in selected if finished_result(out, r.as_dict()) is None]
+    skipped = len(selected) - len(pending)
+    part = f" of {len(runs)} (--only {' '.join(arguments.only)})" if arguments.only else ""
     where = (
         arguments.scheduler or f"a local cluster of {len(cluster.workers)} workers (dashboard {client.dashboard_link})"
     )
-    print(f"[campaign] {spec.name}: {len(runs)} runs ({skipped} already done) on {where}; output in {out}", flush=True)
+    print(
+        f"[campaign] {spec.name}: {len(selected)} runs{part} ({skipped} already done) on {where}; output in {out}",
+        flush=True,
+    )
     started = time.monotonic()
     done, succeeded = (
         skipped,
-        sum(bool(finished_result(out, r.as_dict()).get("success")) for r in runs if r not in pending),
+        sum(bool(finished_result(out, r.as_dict()).get("success")) for r in selected if r not in pending),
     )
     interrupted = False
     futures = {}
@@ -156,7 +161,7 @@ def run(arguments: argparse.Namespace) -> int:
                 row = error_row(out, r, error)
             done += 1
             succeeded += bool(row["success"])
-            print(progress(done, len(runs), succeeded, started, skipped), flush=True)
+            print(progress(done, len(selected), succeeded, started, skipped), flush=True)
     except KeyboardInterrupt:
         interrupted = True
         print("[campaign] interrupted: stopping the runs under way (the finished ones are kept)", flush=True)

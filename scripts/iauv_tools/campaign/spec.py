@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
+import yaml
 from iauv_common.parameter_files import merge
 from iauv_common.validation import ConfigurationError, Schema, field, validated
 from pydantic import Field, model_validator
@@ -242,3 +243,28 @@ def expand(spec: CampaignSpec, simulator_defaults: dict[str, Any]) -> list[RunSp
     if len(set(ids)) != len(ids):
         raise ConfigurationError(["grid/cases/draws: two runs have the same variables (a value repeated?)"])
     return runs
+
+
+def select_runs(runs: list[RunSpec], only: list[str]) -> list[RunSpec]:
+    """The runs whose variables match every NAME=VALUE of `only` (VALUE read as YAML: 0.3, noisy, [0.1, 0]),
+    so that part of a campaign can go first: their ids and folders are the full campaign's, and a later
+    --resume of the whole spec keeps them. ConfigurationError names an unknown variable or a value no
+    run has."""
+    problems, selected = [], list(runs)
+    for term in only:
+        name, sign, text = term.partition("=")
+        if not sign or not name:
+            problems.append(f"--only {term}: expected NAME=VALUE")
+            continue
+        value = yaml.safe_load(text)
+        present = [r.variables[name] for r in runs if name in r.variables]
+        if not present:
+            known = sorted({k for r in runs for k in r.variables})
+            problems.append(f"--only {term}: no run has the variable {name} (they have {', '.join(known)})")
+        elif value not in present:
+            values = sorted({json.dumps(v) for v in present})
+            problems.append(f"--only {term}: no run has {name} = {text} (it takes {', '.join(values)})")
+        selected = [r for r in selected if r.variables.get(name) == value]
+    if problems:
+        raise ConfigurationError(problems)
+    return selected
