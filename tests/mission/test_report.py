@@ -1,16 +1,18 @@
 """The report's context (iauv_mission.report): a run's own parameters first (issue 12: the report read
 the package default acceleration time, not the run's), then the packages' defaults; where the bag is;
-what a bag lost of the mission's start."""
+what a bag lost of the mission's start or end."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from iauv_common.parameter_files import merge
 from iauv_mission.report import analysis_end_ns, bag_of, mission_context
-from iauv_mission.report.metrics import forward_speed_text, start_warnings
+from iauv_mission.report.metrics import end_warnings, forward_speed_text, reference_minus_truth, start_warnings
+from iauv_mission.report.series import Trajectory
 
 from iauv_tools.launch.mission_config import parameter_file
 from tests.support import configuration
@@ -68,3 +70,25 @@ def test_a_bag_that_lost_the_first_ticks_or_their_ground_truth_says_so() -> None
     assert "first tick (joint_states) is at 0.52 s, not 0" in lost_both
     (lost_truth,) = start_warnings(0, 300_000_000)
     assert lost_truth.startswith("ground truth starts at 0.30 s")
+
+
+def straight_run(until: float, speed: float = 0.2) -> Trajectory:
+    """A vehicle going along x at `speed` [m/s], sampled every 10 ms from 0 to `until` [s]."""
+    time = np.arange(0.0, until + 1e-9, 0.01)
+    n = len(time)
+    position = np.column_stack([speed * time, np.zeros(n), np.zeros(n)])
+    orientation = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+    return Trajectory(time, position, orientation, np.tile([speed, 0.0, 0.0], (n, 1)), np.zeros((n, 3)))
+
+
+def test_a_bag_that_lost_the_simulators_last_ticks_shows_no_pose_error_it_never_had() -> None:
+    """One run of the reliability campaign (0.2 m/s) kept the stack's references to 24.40 s but the
+    simulator's ground truth only to 23.98 s: its last pose set against 0.42 s of later references made
+    an 8.4 cm x-error. Where the ground truth does not reach, nothing is compared, and the bag says so."""
+    truth, reference = straight_run(23.98), straight_run(24.40)
+    time, errors = reference_minus_truth(reference, truth)
+    assert time[-1] == truth.time[-1] and np.max(np.abs(errors)) < 1e-12
+    (lost,) = end_warnings(reference, truth)
+    assert lost.startswith("ground truth ends 0.42 s before the stack's last reference")
+    assert end_warnings(straight_run(24.40), straight_run(24.40)) == []
+    assert end_warnings(straight_run(24.38), straight_run(24.40)) == []  # a tick or two at the very end

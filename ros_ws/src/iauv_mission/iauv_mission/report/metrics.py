@@ -17,13 +17,13 @@ import numpy as np
 import pinocchio as pin
 from iauv_common.robot_model import RobotModel
 
-from iauv_mission.report.series import MissionSeries, rotation_matrix, world_frames
+from iauv_mission.report.series import MissionSeries, Trajectory, rotation_matrix, world_frames
 
 AXES = ["x", "y", "z", "roll", "pitch", "yaw"]
 HELD_WINDOW = 2.0  # [s] at the end over which a held object stays put in the hand
 HELD_DRIFT = 0.01  # [m] it may move this much relative to the palm meanwhile
 OFF_THE_FLOOR = 0.01  # [m] and be at least this far above where it lay
-RECORDING_START = 0.05  # [s] a bag whose first tick, or its ground truth, begins later lost the start
+RECORDING_START = 0.05  # [s] a bag whose first tick, or its ground truth, begins later (or ends sooner) lost it
 
 
 @dataclass(frozen=True)
@@ -52,13 +52,25 @@ def wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + np.pi) % (2.0 * np.pi) - np.pi
 
 
+def covered(reference: Trajectory, truth: Trajectory) -> np.ndarray:
+    """Which reference stamps the ground truth reaches (at or before its last sample): a bag that lost
+    the simulator's last ticks must not set the last pose it has against later references (one run at
+    0.2 m/s lost 0.42 s that way and showed an 8.4 cm x-error it never had)."""
+    return reference.time <= (truth.time[-1] if len(truth.time) else -np.inf) + 1e-9
+
+
 def pose_errors(series: MissionSeries) -> tuple[np.ndarray, np.ndarray]:
-    """Reference minus ground truth of the vehicle: x, y, z [m] in world, roll, pitch, yaw [rad], at
-    the reference's stamps (Figure 28)."""
-    reference = series.reference
+    """Reference minus ground truth of the vehicle (Figure 28): reference_minus_truth of the series."""
+    return reference_minus_truth(series.reference, series.vehicle)
+
+
+def reference_minus_truth(reference: Trajectory, truth: Trajectory) -> tuple[np.ndarray, np.ndarray]:
+    """x, y, z [m] in world, roll, pitch, yaw [rad] of `reference` minus `truth` (times [s]), at the
+    reference's stamps that the ground truth reaches."""
+    reference = reference.select(covered(reference, truth))
     if not len(reference.time):
         return np.zeros(0), np.zeros((0, 6))
-    truth = series.vehicle.at(reference.time)
+    truth = truth.at(reference.time)
     position = reference.position - truth.position
     angles = wrap(reference.euler() - truth.euler())
     return reference.time, np.hstack([position, angles])
@@ -101,6 +113,16 @@ def estimate_errors(series: MissionSeries) -> np.ndarray:
     return np.array(errors)
 
 
+def end_warnings(reference: Trajectory, truth: Trajectory) -> list[str]:
+    """A bag whose ground truth ends before the stack's references: the recording lost the end."""
+    if not len(truth.time) or not len(reference.time) or reference.time[-1] - truth.time[-1] <= RECORDING_START:
+        return []
+    return [
+        f"ground truth ends {reference.time[-1] - truth.time[-1]:.2f} s before the stack's last reference: "
+        "the bag lost the end of the mission; the figures stop there"
+    ]
+
+
 def start_warnings(first_tick_ns: int, ground_truth_start_ns: int) -> list[str]:
     """What a bag lost of the mission's start: tick 0 is at t = 0, also after a restart
     (docs/interfaces.md, "Ticks and stamps", "Restarts"), and ground truth comes with every tick.
@@ -133,7 +155,8 @@ def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str,
         "final_reason": outcome.get("reason", series.phases[-1][2] if series.phases else ""),
         "bag_final_phase": bag_phase,
         "counts": series.counts,
-        "warnings": start_warnings(series.first_tick_ns, series.start_ns),
+        "warnings": start_warnings(series.first_tick_ns, series.start_ns)
+        + end_warnings(series.reference, series.vehicle),
     }
     if "timing" in outcome:
         metrics["timing"] = outcome["timing"]

@@ -81,6 +81,12 @@ class Trajectory:
     def euler(self) -> Array:
         return np.array([roll_pitch_yaw(q) for q in self.orientation]) if len(self.time) else np.zeros((0, 3))
 
+    def select(self, mask: Array) -> Trajectory:
+        """The samples where `mask` (bool, one per sample) is true."""
+        return Trajectory(
+            self.time[mask], self.position[mask], self.orientation[mask], self.linear[mask], self.angular[mask]
+        )
+
     def at(self, times: Array) -> Trajectory:
         """Samples at the given times (nearest earlier sample)."""
         index = np.clip(np.searchsorted(self.time, times + 1e-9, side="right") - 1, 0, len(self.time) - 1)
