@@ -28,7 +28,12 @@ from iauv_common.ros.conversions import odometry, stamp_of, to_stamp, transform_
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER, RELIABLE, SENSOR
-from iauv_common.ros.spinning import report_configuration_error, spin_in_background
+from iauv_common.ros.spinning import (
+    flush_publishers,
+    init_node_process,
+    report_configuration_error,
+    spin_in_background,
+)
 from iauv_common.validation import ConfigurationError
 from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException
@@ -540,7 +545,7 @@ class Simulator(LeanNode):
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    init_node_process(args)
     node: Simulator | None = None
     spinner = None
     try:
@@ -561,5 +566,6 @@ def main(args: list[str] | None = None) -> None:
             spinner[0].shutdown()
             spinner[1].join(timeout=5.0)
         if node is not None:
+            flush_publishers([node])  # the last ticks reach a recorder that runs behind
             node.destroy_node()
         rclpy.try_shutdown()

@@ -23,7 +23,7 @@ from rclpy.time_source import TimeSource
 from rclpy.utilities import remove_ros_args
 
 from iauv_common.ros.executor import LeanExecutor
-from iauv_common.ros.spinning import report_configuration_error
+from iauv_common.ros.spinning import flush_publishers, init_node_process, report_configuration_error
 from iauv_common.validation import ConfigurationError
 
 
@@ -60,7 +60,7 @@ def main(args: list[str] | None = None) -> None:
     except (ValueError, ImportError, AttributeError) as error:
         print(f"container: {error}", file=sys.stderr)
         raise SystemExit(2) from None
-    rclpy.init(args=argv)
+    init_node_process(argv)
     nodes: list[Node] = []
     try:
         executor = LeanExecutor()
@@ -75,6 +75,7 @@ def main(args: list[str] | None = None) -> None:
         report_configuration_error(getattr(factories[len(nodes)], "__name__", "node"), error)
         raise SystemExit(2) from None
     finally:
+        flush_publishers(nodes)
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()

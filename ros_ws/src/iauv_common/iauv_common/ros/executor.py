@@ -18,7 +18,8 @@ destroyed when the executor lets it go, at the next rebuild or at shutdown.
 QoS events (an incompatible QoS offered, say: iauv_common.ros.lean_node gives each subscription one
 handler) only ever lead to a warning, so they are waited on at most every EVENT_POLL_PERIOD, not at
 every wait: an event stays pending until taken, and a wait that leaves them out returns by their next
-poll at the latest. Adding and checking one handler per subscription at every wait cost about 70 us a
+poll at the latest (and no wait lasts longer than that, so that a signal reaches the main thread).
+Adding and checking one handler per subscription at every wait cost about 70 us a
 wait with 37 subscriptions (190 us of CPU per message instead of 120, same benchmark); the recorder
 waits 12 times a tick.
 
@@ -188,9 +189,10 @@ class LeanExecutor(Executor):
         events = e.events if now >= self._next_event_poll else ()
         if events:
             self._next_event_poll = now + EVENT_POLL_PERIOD
-        elif e.events:
-            until_poll = self._next_event_poll - now
-            timeout_sec = until_poll if timeout_sec is None or timeout_sec < 0 else min(timeout_sec, until_poll)
+        # No wait outlasts a poll period, events or not: Python runs a signal's handler only once the
+        # wait has returned (iauv_common.ros.spinning.init_node_process).
+        bound = self._next_event_poll - now if e.events and not events else EVENT_POLL_PERIOD
+        timeout_sec = bound if timeout_sec is None or timeout_sec < 0 else min(timeout_sec, bound)
         for waitable in (*events, *e.waitables):
             waitable.add_to_wait_set(wait_set)
         wait_set.wait(timeout_sec_to_nsec(timeout_sec))
