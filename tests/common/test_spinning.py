@@ -12,6 +12,8 @@ from pathlib import Path
 import pytest
 from iauv_common.ros.spinning import FLUSH_TIMEOUT
 
+pytestmark = pytest.mark.process
+
 REPO = Path(__file__).resolve().parents[2]
 BURST = 300  # below the 512 messages a shared-memory port holds: nothing is lost before the stop
 
