@@ -31,6 +31,7 @@ from iauv_common.contract import ENDED_PHASES, NAMESPACE, Phase
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, RELIABLE
+from iauv_common.ros.spinning import interrupt
 from iauv_common.validation import ConfigurationError
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -340,7 +341,7 @@ def run(arguments: Any, console: Console) -> int:
         say("interrupted: shutting down")
         outcome["interrupted"] = True
     finally:
-        # Ignored from here on, interrupted or not (see interrupt()).
+        # Ignored from here on, interrupted or not (see iauv_common.ros.spinning.interrupt).
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         stop_all([p for p in processes if p is not recorder])
@@ -391,20 +392,14 @@ def run(arguments: Any, console: Console) -> int:
     return 0 if final == "COMPLETED" else 1
 
 
-def interrupt(*_: object) -> None:
-    # The first Ctrl-C or SIGTERM stops the mission; one more (a campaign stopping its worker may send
-    # both) must not cut the stop short, even before the `finally` that stops the nodes is reached: they
-    # run in sessions of their own and would outlive the mission.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    raise KeyboardInterrupt
-
-
 def main(argv: list[str]) -> int:
     arguments = build_parser().parse_args(["mission", *argv])
     console = Console(quiet=arguments.quiet)
     # A terminated mission still stops its processes; and Ctrl-C works even when the mission was started
     # with SIGINT ignored (as a background job of a non-interactive shell is), which Python would keep.
+    # The first Ctrl-C or SIGTERM stops the mission; one more (a campaign stopping its worker may send
+    # both) must not cut the stop short, even before the `finally` that stops the nodes is reached: they
+    # run in sessions of their own and would outlive the mission (`interrupt` ignores both after it).
     signal.signal(signal.SIGTERM, interrupt)
     signal.signal(signal.SIGINT, interrupt)
     # A terminal that closes (SIGHUP) only silences the console (iauv_tools.launch.console): the
