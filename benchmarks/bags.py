@@ -2,7 +2,9 @@
 
 Throughput: the source publishes its simulator-like traffic (640x480 rgb8 images at 10 Hz of its sim
 time, IMU and joint states at 100 Hz, ...) as fast as the speed factor asks; the recorder's figures are
-what reached the bag per wall second while the source ran, and whether anything was lost; its CPU per MB
+what reached the bag per wall second while the source published (measured from its first tick to its
+last, which a loaded machine makes longer than the nominal duration / speed), and whether anything was
+lost; its CPU per MB
 (a recorder idle for as long subtracted) beside mcap.Writer's writing the same messages in one process.
 Replay timing: a recorded bag is replayed at rate 1 while a subscriber process notes when each IMU
 message arrives; the figure is the deviation of each received inter-message time from the recorded one
@@ -31,18 +33,23 @@ SPEED = 4.0  # source sim seconds per wall second: 40 images/s, 37 MB/s offered
 DURATION = 20.0  # [s] of source sim time
 
 
-def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float, float]:
-    """The source's published counts, the wall time of the run and the recorder's CPU time [s]."""
+def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float, float, float]:
+    """The source's published counts, the wall time of the run, the source's publishing wall time [s]
+    (first tick to last) and the recorder's CPU time [s]."""
     recorder = start_recorder(bag)
     start = time.monotonic()
+    publishing = bag.with_name(f"{bag.name}.wall-time")
     source = subprocess.run(
-        [sys.executable, "-m", "tests.support.bag_source", "--duration", str(duration), "--speed", str(speed)],
+        [sys.executable, "-m", "tests.support.bag_source", "--duration", str(duration), "--speed", str(speed)]
+        + ["--wall-time", str(publishing)],
         cwd=REPO,
         capture_output=True,
         text=True,
         timeout=600,
     )
-    return json.loads(source.stdout.strip().splitlines()[-1]), time.monotonic() - start, stop_and_measure(recorder)
+    wall = time.monotonic() - start
+    counts = json.loads(source.stdout.strip().splitlines()[-1])
+    return counts, wall, float(publishing.read_text()), stop_and_measure(recorder)
 
 
 def stop_and_measure(recorder: subprocess.Popen) -> float:
@@ -126,16 +133,16 @@ def replay_timing(bag: Path) -> dict[str, float]:
 def run() -> dict[str, float]:
     with tempfile.TemporaryDirectory() as directory:
         bag = Path(directory) / "throughput"
-        published, wall, recorder_cpu = record(bag, DURATION, SPEED)
+        published, wall, publishing, recorder_cpu = record(bag, DURATION, SPEED)
         summary = summarise(bag)
         recorded = {name: t.count for name, t in summary.topics.items()}
         size = sum(p.stat().st_size for p in summary.files)
         lost = sum(max(0, count - recorded.get(name, 0)) for name, count in published.items())
-        source_wall = DURATION / SPEED
         figures = {
-            "record: written [MB/s]": size / source_wall / 1e6,
-            "record: messages written [msg/s]": sum(recorded.values()) / source_wall,
+            "record: written over the measured publishing time [MB/s]": size / publishing / 1e6,
+            "record: messages written [msg/s]": sum(recorded.values()) / publishing,
             "record: messages lost [-]": float(lost),
+            f"record: source's publishing wall time (nominal {DURATION / SPEED:g}) [s]": publishing,
             "record: wall time of the whole run incl. start-up [s]": wall,
         }
         writer_cpu = mcap_writer_cpu(bag, Path(directory) / "again.mcap")

@@ -6,7 +6,8 @@ own sim time running `--speed` times faster than the wall clock.
 Every message's header stamp is the sim time it was published at, so a reader can tell which ones are
 missing. It waits until each topic has a subscriber before it starts (the recorder polls the graph
 twice a second), and prints the number published per topic as JSON on stdout when it ends. With
---progress FILE it keeps the current sim time in FILE.
+--progress FILE it keeps the current sim time in FILE; with --wall-time FILE it writes there the wall
+time [s] from its first tick published to its last.
 
     python -m tests.support.bag_source --duration 60 --speed 2
 """
@@ -101,6 +102,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--duration", type=float, default=10.0, help="sim seconds to publish")
     parser.add_argument("--speed", type=float, default=1.0, help="sim seconds per wall second")
     parser.add_argument("--progress", type=Path, default=None, help="file holding the current sim time")
+    parser.add_argument("--wall-time", type=Path, default=None, help="file to write the publishing wall time to")
     arguments = parser.parse_args(argv)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = BagSource()
@@ -118,6 +120,8 @@ def main(argv: list[str]) -> int:
             node.publish_tick(tick)
             if arguments.progress is not None and tick % 10 == 0:
                 arguments.progress.write_text(f"{tick * TICK:.2f}")
+        if arguments.wall_time is not None:
+            arguments.wall_time.write_text(repr(time.monotonic() - start))
         time.sleep(1.0)  # let reliable samples still in flight be acknowledged
     finally:
         print(json.dumps(node.counts))
