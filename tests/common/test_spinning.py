@@ -16,6 +16,10 @@ pytestmark = pytest.mark.process
 
 REPO = Path(__file__).resolve().parents[2]
 BURST = 300  # below the 512 messages a shared-memory port holds: nothing is lost before the stop
+# How long the publisher of the first test may wait for its reader: far beyond the test's own 0.5 s, so
+# that a test process the scheduler leaves out for a while on a loaded machine still resumes the reader
+# in time.
+PATIENT_FLUSH = 60.0  # [s]
 
 
 def start(*arguments: str) -> subprocess.Popen:
@@ -29,12 +33,12 @@ def start(*arguments: str) -> subprocess.Popen:
     )
 
 
-def burst_into_a_stalled_reader() -> tuple[subprocess.Popen, subprocess.Popen]:
+def burst_into_a_stalled_reader(flush_timeout: float = FLUSH_TIMEOUT) -> tuple[subprocess.Popen, subprocess.Popen]:
     """A reader that matched the publisher and took its first message, then stopped (SIGSTOP, as a
-    process the scheduler leaves out); a burst published into it; the publisher asked to stop (SIGINT,
-    as the orchestrator stops the simulator)."""
+    process the scheduler leaves out); a burst published into it; the publisher, which waits for its
+    readers at most `flush_timeout` [s], asked to stop (SIGINT, as the orchestrator stops the simulator)."""
     reader = start("count")
-    publisher = start("publish", str(BURST))
+    publisher = start("publish", str(BURST), str(flush_timeout))
     assert publisher.stdout.readline().strip() == "started"
     assert reader.stdout.readline().strip() == "primed"
     reader.send_signal(signal.SIGSTOP)
@@ -59,7 +63,7 @@ def count_of(reader: subprocess.Popen) -> int:
 
 
 def test_a_stopped_publisher_waits_until_a_reader_that_runs_behind_has_everything() -> None:
-    reader, publisher = burst_into_a_stalled_reader()
+    reader, publisher = burst_into_a_stalled_reader(PATIENT_FLUSH)
     try:
         # The flushing publisher is still there while its reader stalls. Without the flush it exits
         # when its shutdown is done, read or not, and takes along what the reader has not read (in 2

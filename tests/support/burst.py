@@ -2,9 +2,10 @@
 reliable messages when told to on stdin and then spins as a node of the stack does (run_node), and a
 reader that counts them.
 
-`python -m tests.support.burst publish N`: prints "started" once its node exists; once a reader is
-there, publishes priming messages (stamp seconds -1) every 50 ms until the first line on stdin, then N
-JointState messages (stamp seconds 0 to N - 1), prints "published N", and spins until SIGINT or SIGTERM.
+`python -m tests.support.burst publish N [FLUSH_TIMEOUT]`: prints "started" once its node exists; once a
+reader is there, publishes priming messages (stamp seconds -1) every 50 ms until the first line on stdin,
+then N JointState messages (stamp seconds 0 to N - 1), prints "published N", and spins until SIGINT or
+SIGTERM; then it waits for its reader at most FLUSH_TIMEOUT seconds (run_node's default if not given).
 `python -m tests.support.burst count`: prints "primed" at the first priming message (the reader has
 matched the writer too: a writer that sees its reader may still be unknown to it, and what it
 sends then is not taken), counts the burst, and prints the count when interrupted.
@@ -18,7 +19,7 @@ import threading
 
 import rclpy
 from iauv_common.ros.qos import RELIABLE
-from iauv_common.ros.spinning import run_node
+from iauv_common.ros.spinning import FLUSH_TIMEOUT, run_node
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -71,6 +72,7 @@ def count() -> None:
 
 if __name__ == "__main__":
     if sys.argv[1] == "publish":
-        run_node(lambda: BurstPublisher(int(sys.argv[2])), name="burst_publisher")
+        timeout = float(sys.argv[3]) if len(sys.argv) > 3 else FLUSH_TIMEOUT
+        run_node(lambda: BurstPublisher(int(sys.argv[2])), name="burst_publisher", flush_timeout=timeout)
     else:
         count()

@@ -78,10 +78,12 @@ def flush_publishers(nodes: list[Node], timeout: float = FLUSH_TIMEOUT) -> list[
     return pending
 
 
-def run_node(factory: Callable[[], Node], args: list[str] | None = None, name: str = "node") -> None:
+def run_node(
+    factory: Callable[[], Node], args: list[str] | None = None, name: str = "node", flush_timeout: float = FLUSH_TIMEOUT
+) -> None:
     """Initialise (init_node_process), spin the node, and shut down cleanly on Ctrl-C, SIGTERM or an
-    external shutdown (ros2/demos), its publishers flushed first. A node whose parameters fail their
-    schema exits with status 2 and one line per problem."""
+    external shutdown (ros2/demos), its publishers flushed first (for at most `flush_timeout` [s]). A
+    node whose parameters fail their schema exits with status 2 and one line per problem."""
     init_node_process(args)
     node = None
     try:
@@ -96,7 +98,7 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None, name: s
         raise SystemExit(2) from None
     finally:
         if node is not None:
-            flush_publishers([node])
+            flush_publishers([node], flush_timeout)
             node.destroy_node()
         rclpy.try_shutdown()
 
