@@ -1,10 +1,12 @@
 """The documents keep in step with the code: every name of the contract is documented in
-docs/interfaces.md, every node names its topics through iauv_common.contract, and docs/parameters.md
-is what `scripts/iauv docs` generates from the schemas."""
+docs/interfaces.md, every node names its topics through iauv_common.contract, docs/parameters.md
+is what `scripts/iauv docs` generates from the schemas, and every relative link of the documents and
+of the shipped campaign reports leads to a file of the repository."""
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -68,3 +70,30 @@ def test_the_parameter_reference_is_generated_from_the_schemas() -> None:
     committed = (REPO / "docs" / "parameters.md").read_text()
     assert committed == render(), "docs/parameters.md is stale: run scripts/iauv docs"
     assert "| `phases.grip_fraction` | 0.6 |" in committed
+
+
+DOCUMENTS = [
+    REPO / "README.md",
+    *sorted((REPO / "docs").glob("*.md")),
+    *sorted((REPO / "campaigns" / "reports").glob("*/report.html")),
+]
+LINK = re.compile(r"\]\(([^)\s]+)\)|(?:href|src)=\"([^\"]+)\"")
+
+
+def relative_links(text: str) -> list[str]:
+    """The link targets of markdown and HTML that name a file (not a URL, not an anchor, not data)."""
+    targets = [markdown or attribute for markdown, attribute in LINK.findall(text)]
+    return [t for t in targets if not re.match(r"^[a-z]+:", t) and not t.startswith("#")]
+
+
+def test_a_link_finder_that_finds_links() -> None:
+    text = '[a](docs/x.md) [b](https://x.org) <a href="runs/0001">1</a> <img src="data:image/png;base64,AA">'
+    assert relative_links(text) == ["docs/x.md", "runs/0001"]
+
+
+@pytest.mark.parametrize("document", DOCUMENTS, ids=lambda p: str(p.relative_to(REPO)))
+def test_every_relative_link_leads_to_a_file_of_the_repository(document: Path) -> None:
+    """A published campaign report names its runs without links: their folders stay where the
+    campaign ran (scripts/iauv campaign-report --publish)."""
+    dead = [t for t in relative_links(document.read_text()) if not (document.parent / t.split("#")[0]).exists()]
+    assert not dead, f"{document.relative_to(REPO)} links to what the repository does not hold: {dead}"
