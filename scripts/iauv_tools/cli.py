@@ -234,8 +234,9 @@ def add_campaign(sub: argparse._SubParsersAction) -> None:
         "--only",
         action="append",
         metavar="NAME=VALUE",
-        help="run only the runs whose variable NAME has VALUE (repeatable; e.g. --only speed=0.3): part of "
-        "the campaign first, in its own folders, which a later --resume of the whole spec keeps",
+        help="run only the runs whose variable NAME has VALUE (repeatable: each NAME with one of its values "
+        "given, e.g. --only speed=0.3 --only speed=0.35): part of the campaign first, in its own folders, "
+        "which a later --resume of the whole spec keeps",
     )
     parser.add_argument(
         "--keep-bags", choices=("failed", "all", "none"), default="failed", help="whose bags to keep (default: failed)"

@@ -140,6 +140,14 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
     assert all(r.variables["speed"] == 0.25 and r.variables["sensors"] == "noisy" for r in fast_noisy)
     assert {r.run_id for r in fast_noisy} <= {r.run_id for r in runs}  # the full campaign's ids and folders
     assert select_runs(runs, []) == runs
+    either_speed = select_runs(runs, ["speed=0.1", "speed=0.25", "seed=2"])  # values of one name: either
+    assert sorted((r.variables["speed"], r.variables["sensors"]) for r in either_speed) == [
+        (0.1, "ideal"),
+        (0.1, "noisy"),
+        (0.25, "ideal"),
+        (0.25, "noisy"),
+    ]
+    assert all(r.variables["seed"] == 2 for r in either_speed)
     with pytest.raises(ConfigurationError) as error:
         select_runs(runs, ["speed=0.3", "current=0", "seed"])
     assert error.value.problems == [

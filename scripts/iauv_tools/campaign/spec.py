@@ -246,11 +246,13 @@ def expand(spec: CampaignSpec, simulator_defaults: dict[str, Any]) -> list[RunSp
 
 
 def select_runs(runs: list[RunSpec], only: list[str]) -> list[RunSpec]:
-    """The runs whose variables match every NAME=VALUE of `only` (VALUE read as YAML: 0.3, noisy, [0.1, 0]),
-    so that part of a campaign can go first: their ids and folders are the full campaign's, and a later
-    --resume of the whole spec keeps them. ConfigurationError names an unknown variable or a value no
-    run has."""
-    problems, selected = [], list(runs)
+    """The runs whose variables match the NAME=VALUE terms of `only` (VALUE read as YAML: 0.3, noisy,
+    [0.1, 0]): each NAME named, with one of the values given for it (`speed=0.3 speed=0.35 seed=1`: seed
+    1 at either speed), so that part of a campaign can go first: their ids and folders are the full
+    campaign's, and a later --resume of the whole spec keeps them. ConfigurationError names an unknown
+    variable or a value no run has."""
+    problems: list[str] = []
+    wanted: dict[str, list[object]] = {}
     for term in only:
         name, sign, text = term.partition("=")
         if not sign or not name:
@@ -264,7 +266,7 @@ def select_runs(runs: list[RunSpec], only: list[str]) -> list[RunSpec]:
         elif value not in present:
             values = sorted({json.dumps(v) for v in present})
             problems.append(f"--only {term}: no run has {name} = {text} (it takes {', '.join(values)})")
-        selected = [r for r in selected if r.variables.get(name) == value]
+        wanted.setdefault(name, []).append(value)
     if problems:
         raise ConfigurationError(problems)
-    return selected
+    return [r for r in runs if all(r.variables.get(name) in values for name, values in wanted.items())]
