@@ -56,6 +56,13 @@
       path_offset_deadband: 0.03  # [m]
       path_offset_limit: 0.15     # [m]
       path_offset_time_constant: 1.0  # [s]
+      # Beyond the paper: the grasp's durations (arm.descend_time; gripper.close_delay, close_time,
+      # squeeze_time) are laid out for the paper's fastest speed. At 0.3 m/s the vehicle moved 0.84 m in
+      # the 2.8 s grasp instead of 0.65 m at 0.25, the lift began with the object 0.43 m behind the
+      # shoulder instead of 0.2 m, and the wrist turning there to follow it (joints 5 and 7 by 0.8 and
+      # 1 rad in 0.8 s) twisted the object out of the hand: 6 slips in 40 missions. Faster than this
+      # speed they shrink in proportion (docs/results.md, "Above the paper's speed").
+      grasp_design_speed: 0.25    # [m/s]
 
     arm:
       # Rest (navigation phase): stretched forward, the wrist leaning forward so that the camera looks

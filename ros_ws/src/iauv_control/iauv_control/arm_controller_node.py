@@ -50,7 +50,7 @@ class ArmControllerNode(TickedNode):
         self.reference = ArmReference(
             robot,
             Clik(robot, a.clik_gains(), contract.PALM),
-            a.motion(),
+            a.motion(self.config.reference.grasp_time_scale()),
             self.period,
             PalmCorrection(a.palm_correction(), self.period),
         )

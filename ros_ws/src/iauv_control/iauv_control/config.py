@@ -93,6 +93,18 @@ class Reference(Schema):
     path_offset_deadband: float = field("object deviations from object_distance that leave the path", "m", ge=0.0)
     path_offset_limit: float = field("the largest sideways move of the path (0: never)", "m", ge=0.0)
     path_offset_time_constant: float = field("of the path's sideways move", "s", gt=0.0)
+    grasp_design_speed: float = field(
+        "the fastest cruise speed the grasp's durations are laid out for (faster, they shrink in proportion)",
+        "m/s",
+        gt=0.0,
+    )
+
+    def grasp_time_scale(self) -> float:
+        """What the grasp's durations (the descent, and the fingers' delay, closing and squeeze) are
+        multiplied by at the cruise speed: 1 up to grasp_design_speed, above it design / cruise, so that
+        the vehicle travels no further during the grasp than at the design speed and the lift starts
+        where the arm still has the reach to follow the object [-]."""
+        return min(1.0, self.grasp_design_speed / self.cruise_speed)
 
     def path_offset(self) -> PathOffsetSettings:
         return PathOffsetSettings(
@@ -133,7 +145,8 @@ class Arm(Schema):
     )
     watch_position: Vector3 = field("palm in base_link while tracking (y mirrored to the object's side)", "m")
 
-    def motion(self) -> ArmMotion:
+    def motion(self, grasp_time_scale: float = 1.0) -> ArmMotion:
+        """ArmMotion, the descent's duration multiplied by `grasp_time_scale` (Reference.grasp_time_scale)."""
         return ArmMotion(
             rest=np.asarray(self.rest, float),
             watch_position=np.asarray(self.watch_position, float),
@@ -141,7 +154,7 @@ class Arm(Schema):
             grasp_station=self.grasp_station,
             tracking_time=self.tracking_time,
             positioning_time=self.positioning_time,
-            descend_time=self.descend_time,
+            descend_time=self.descend_time * grasp_time_scale,
             lift_time=self.lift_time,
             carry_time=self.carry_time,
             abort_time=self.abort_time,
@@ -199,16 +212,18 @@ class Gripper(Schema):
             raise ValueError("touch_force <= force_setpoint <= force_limit is required")
         return self
 
-    def motion(self) -> GripperMotion:
+    def motion(self, grasp_time_scale: float = 1.0) -> GripperMotion:
+        """GripperMotion, the closing's delay and duration and the squeeze multiplied by
+        `grasp_time_scale` (Reference.grasp_time_scale)."""
         return GripperMotion(
             np.asarray(self.open, float),
-            self.close_delay,
-            self.close_time,
+            self.close_delay * grasp_time_scale,
+            self.close_time * grasp_time_scale,
             self.open_time,
             self.reach_beyond,
             self.touch_force,
             self.force_setpoint,
-            self.squeeze_time,
+            self.squeeze_time * grasp_time_scale,
         )
 
     def finger_gains(self, torque_limit: float) -> FingerGains:

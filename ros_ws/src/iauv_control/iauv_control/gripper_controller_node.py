@@ -57,7 +57,9 @@ class GripperControllerNode(TickedNode):
         robot, g = self.robot, self.config.gripper
         if self.reference is None:
             targets = contact_targets(*self.plan, robot.fingertip_radius, robot.fingers, g.reach_beyond)
-            self.reference = GripperReference(g.motion(), robot.fingers, targets)
+            self.reference = GripperReference(
+                g.motion(self.config.reference.grasp_time_scale()), robot.fingers, targets
+            )
         joints = tick.joints
         positions = dict(zip(joints.name, joints.position, strict=True))
         rates = dict(zip(joints.name, joints.velocity, strict=True))
