@@ -38,13 +38,16 @@ def run_mission(out: Path, speed: float, sensors: str) -> dict[str, Any]:
     }
 
 
-def run_configured_mission(tmp_path: Path, config: str, seed: int = 1, sensors: str = "noisy") -> dict[str, Any]:
-    """`scripts/iauv mission --config` with the YAML text `config`, at 0.25 m/s; its metrics (asserted
-    written), transitions and output folder."""
+def run_configured_mission(
+    tmp_path: Path, config: str, seed: int = 1, sensors: str = "noisy", speed: float = 0.25
+) -> dict[str, Any]:
+    """`scripts/iauv mission --config` with the YAML text `config`, at `speed` [m/s]; its metrics
+    (asserted written), transitions and output folder."""
     path = tmp_path / "config.yaml"
     path.write_text(config)
     out = tmp_path / "mission"
-    command = [IAUV, "mission", "--sensors", sensors, "--seed", str(seed), "--config", str(path), "--out", str(out)]
+    command = [IAUV, "mission", "--sensors", sensors, "--seed", str(seed), "--speed", str(speed)]
+    command += ["--config", str(path), "--out", str(out)]
     result = subprocess.run([*command, "--quiet"], capture_output=True, text=True, timeout=900)
     assert (out / "metrics.json").is_file(), result.stderr[-3000:]
     return {
