@@ -86,13 +86,15 @@ def step(g: CommandGate, k: int, answering: tuple[str, ...]) -> tuple[list[str],
 
 
 def test_a_silent_actuator_is_no_longer_waited_for_and_reaches_its_safe_state() -> None:
-    g = CommandGate(ACTUATORS, 0.05, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
+    """The wait is long (1 s) so that telling a wait from none does not depend on the machine's load:
+    a test process left out by the scheduler for tens of milliseconds once failed a 50 ms version."""
+    g = CommandGate(ACTUATORS, 1.0, 1.0, 3 * TICK, TICK, 0.01, realtime=False)
     for k in range(6):
         missing, waited, commands = step(g, k, (ARM, GRIPPER, THRUSTERS) if k == 0 else (ARM, GRIPPER))
         if k == 1:
-            assert missing == [THRUSTERS] and waited >= 0.04
+            assert missing == [THRUSTERS] and waited >= 0.95
         if k >= 2:
-            assert missing == [] and waited < 0.04  # the silent thrusters are not waited for
+            assert missing == [] and waited < 0.5  # the silent thrusters are not waited for
         if k >= 3:
             assert commands[THRUSTERS] is None  # silent for the command timeout: the safe state
     assert g.in_safe_state(5 * TICK) == [THRUSTERS]
