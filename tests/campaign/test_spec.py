@@ -155,3 +155,14 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
         "--only current=0: no run has the variable current (they have seed, sensors, speed)",
         "--only seed: expected NAME=VALUE",
     ]
+
+
+def test_the_balanced_perception_campaign_runs_the_perception_campaigns_missions_with_the_balance_only() -> None:
+    """campaigns/perception_balanced.yaml copies perception.yaml's runs so that the two compare."""
+    plain, balanced = (
+        yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in ("perception.yaml", "perception_balanced.yaml")
+    )
+    assert balanced["grid"] == plain["grid"] and balanced["draws"] == plain["draws"]
+    parameters = balanced["config"]["parameters"]
+    assert parameters.pop("control") == {"gripper": {"balance_floor": 0.5}}
+    assert balanced["config"] == plain["config"]

@@ -152,6 +152,12 @@
       close_time: 1.2             # [s] blend from open to the contact targets
       close_delay: 1.2            # [s] after the descent starts, the fingers start closing
       open_time: 1.0              # [s]
+      # Once all three touch, each finger's share of the grip can be set so that the contact forces
+      # balance (iauv_control.grip_balance, no share below this floor): equal forces push an object
+      # gripped off its axis towards the widest gap between the fingers. 1 presses all with the grip, as
+      # the paper does; the campaigns of docs/results.md ("The grip's balance") measured 0.5, which is
+      # not the default until the reliability campaign has run with it.
+      balance_floor: 1.0
 
     # The object's pose in world from the camera's estimates (iauv_control.object_track): a Kalman
     # filter on a constant (the object rests on the floor until grasped) with a little process noise.

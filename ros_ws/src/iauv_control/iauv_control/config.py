@@ -205,6 +205,12 @@ class Gripper(Schema):
     close_time: float = field("blend from open to the contact targets", "s", gt=0.0)
     close_delay: float = field("after the descent starts, the fingers start closing", "s", ge=0.0)
     open_time: float = field("blend open after an abort", "s", gt=0.0)
+    balance_floor: float = field(
+        "no finger's share of the grip below this once all three touch (iauv_control.grip_balance); 1: all"
+        " press with f_d, as in the paper",
+        ge=0.0,
+        le=1.0,
+    )
 
     @model_validator(mode="after")
     def _forces(self) -> Gripper:

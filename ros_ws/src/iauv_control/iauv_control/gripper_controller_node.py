@@ -21,8 +21,11 @@ from sensor_msgs.msg import JointState
 from iauv_control import finger_kinematics as fk
 from iauv_control.config import ControlParameters
 from iauv_control.finger_control import FingerForceController
-from iauv_control.gripper_reference import GripperReference, contact_targets
+from iauv_control.grip_balance import balanced_shares
+from iauv_control.gripper_reference import FingerReference, GripperReference, contact_targets
 from iauv_msgs.msg import FingerState, GripperState
+
+HAND_AXIS = np.array([1.0, 0.0, 0.0])  # the palm frame's x axis (iauv_control.grasp_targets)
 
 
 class GripperControllerNode(TickedNode):
@@ -70,19 +73,20 @@ class GripperControllerNode(TickedNode):
         mass = robot.mass_matrix(q)
         bias = robot.bias(q, v, self.gravity)
         references, setpoint = self.reference.update(tick.time, tick.phase.phase, tick.phase.start, self.in_contact)
+        names = [[f"{finger}_joint_1", f"{finger}_joint_2"] for finger in FINGERS]
+        angles = [np.array([positions[n] for n in pair]) for pair in names]
+        setpoints = setpoint * self.shares(angles, references)
         efforts, fingers = [], []
         for k, finger in enumerate(FINGERS):
-            names = [f"{finger}_joint_1", f"{finger}_joint_2"]
-            index = [robot.v_index[n] for n in names]
-            angles = np.array([positions[n] for n in names])
-            angle_rates = np.array([rates[n] for n in names])
+            index = [robot.v_index[n] for n in names[k]]
+            angle_rates = np.array([rates[n] for n in names[k]])
             inertia = mass[np.ix_(index, index)] + np.eye(2) * g.armature
             # the sensed force, from the fingertip frame into frame 7 (a rotation about z)
-            tip_angle = fk.fingertip_angle(angles, robot.fingers)
+            tip_angle = fk.fingertip_angle(angles[k], robot.fingers)
             sensed = pin.exp3(np.array([0.0, 0.0, tip_angle])) @ self.force_at(finger, tick.stamp)
             r = references[k]
             command = self.controllers[k].update(
-                angles,
+                angles[k],
                 angle_rates,
                 inertia,
                 bias[index],
@@ -90,7 +94,7 @@ class GripperControllerNode(TickedNode):
                 r.velocity,
                 r.acceleration,
                 np.array([np.cos(r.approach), np.sin(r.approach)]),
-                setpoint,
+                float(setpoints[k]),
                 sensed[:2],
                 self.period,
             )
@@ -99,11 +103,11 @@ class GripperControllerNode(TickedNode):
             state = FingerState(
                 name=finger,
                 mode=FingerState.MODE_FORCE if command.in_contact and setpoint > 0 else FingerState.MODE_POSITION,
-                force_setpoint=setpoint,
+                force_setpoint=float(setpoints[k]),
                 force_measured=command.force_measured,
                 joint_torque=[float(x) for x in command.torque],
             )
-            tip = fk.fingertip_position(angles, robot.fingers)
+            tip = fk.fingertip_position(angles[k], robot.fingers)
             state.tip_reference.x, state.tip_reference.y = float(r.position[0]), float(r.position[1])
             state.tip_position.x, state.tip_position.y = float(tip[0]), float(tip[1])
             fingers.append(state)
@@ -113,6 +117,19 @@ class GripperControllerNode(TickedNode):
         gripper_state = GripperState(fingers=fingers, force_limit=g.force_limit, grip_force=g.force_setpoint)
         gripper_state.header.stamp, gripper_state.header.frame_id = to_stamp(tick.stamp), contract.PALM
         self.state_pub.publish(gripper_state)
+
+    def shares(self, angles: list[np.ndarray], references: list[FingerReference]) -> np.ndarray:
+        """Each finger's share of the grip force (iauv_control.grip_balance) once all three touch."""
+        floor = self.config.gripper.balance_floor
+        if floor >= 1.0 or not all(self.in_contact):
+            return np.ones(len(FINGERS))
+        g = self.robot.fingers
+        tips, approaches = [], []
+        for base, finger_angles, r in zip(g.base_in_palm, angles, references, strict=True):
+            tips.append(base.act(np.append(fk.fingertip_position(finger_angles, g), 0.0)))
+            approaches.append(base.rotation @ np.array([np.cos(r.approach), np.sin(r.approach), 0.0]))
+        shares = balanced_shares(np.array(tips), np.array(approaches), HAND_AXIS, floor)
+        return np.ones(len(FINGERS)) if shares is None else shares
 
 
 def main(args: list[str] | None = None) -> None:
