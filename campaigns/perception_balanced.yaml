@@ -1,4 +1,4 @@
-# Harder perception (issue 15, target 4) with the grip's balance on (gripper.balance_floor 0.5,
+# Harder perception (issue 15, target 4) with the grip's balance on (gripper.balance_floor 0.65,
 # iauv_control.grip_balance): the same 40 missions as campaigns/perception.yaml, whose failures were
 # grasps that closed off the object's axis and came apart in the lift or the carry. 40 missions, some
 # 35 minutes with 2 workers on 2 cores.
@@ -20,4 +20,4 @@ config:
       sensors:
         camera: {pixel_noise_sigma: 5.0, attenuation: true}
     control:
-      gripper: {balance_floor: 0.5}
+      gripper: {balance_floor: 0.65}

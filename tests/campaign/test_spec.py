@@ -164,5 +164,5 @@ def test_the_balanced_perception_campaign_runs_the_perception_campaigns_missions
     )
     assert balanced["grid"] == plain["grid"] and balanced["draws"] == plain["draws"]
     parameters = balanced["config"]["parameters"]
-    assert parameters.pop("control") == {"gripper": {"balance_floor": 0.5}}
+    assert parameters.pop("control") == {"gripper": {"balance_floor": 0.65}}
     assert balanced["config"] == plain["config"]

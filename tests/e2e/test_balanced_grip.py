@@ -1,4 +1,4 @@
-"""The grip's balance (iauv_control.grip_balance, gripper.balance_floor 0.5) on the mission that lost
+"""The grip's balance (iauv_control.grip_balance, gripper.balance_floor 0.65) on the mission that lost
 its object with the paper's even grip (issue 15; seed 13, 0.30 m/s, noisy sensors): the hand closed
 5.5 mm off the object's axis with the contacts 141/109/108 degrees apart, the even forces pushed the
 object towards the widest gap, which grew to 167 degrees by the end of the carry with the palm 1.95 cm
@@ -16,7 +16,7 @@ from tests.support.missions import palm_offset_from_the_axis, phase_start, run_c
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
 CONFIG = """
 mission: {post_completion_time: 1.0}
-parameters: {control: {gripper: {balance_floor: 0.5}}}
+parameters: {control: {gripper: {balance_floor: 0.65}}}
 """
 
 

@@ -60,6 +60,18 @@ def test_a_value_two_packages_share_must_agree_unless_the_simulator_is_external(
     assert load_mission_config(override, "noisy", 0.2, 1, None, external_sim=True)
 
 
+def test_what_the_sequencer_checks_across_the_control_and_sequencer_files_is_checked_before_the_start(
+    tmp_path: Path,
+) -> None:
+    override = config_file(tmp_path, "parameters: {control: {gripper: {balance_floor: 0.5}}}\n")
+    with pytest.raises(ConfigurationError, match="balance_floor \\(0.5\\) must exceed phases.grip_fraction"):
+        load_mission_config(override, "noisy", 0.2, 1, None)
+    balanced = config_file(tmp_path, "parameters: {control: {gripper: {balance_floor: 0.65}}}\n")
+    assert (
+        load_mission_config(balanced, "noisy", 0.2, 1, None).parameters["control"]["gripper"]["balance_floor"] == 0.65
+    )
+
+
 def test_the_parameter_file_of_a_process_holds_the_merged_parameters(tmp_path: Path) -> None:
     config = load_mission_config(None, "noisy", 0.2, 1, None)
     path = tmp_path / "control.yaml"

@@ -18,7 +18,7 @@ from iauv_common.object_model import ObjectModel
 from iauv_common.parameter_files import ParameterFileError, merge, package_defaults
 from iauv_common.ros.stack_node import StackNodeConfig
 from iauv_common.validation import ConfigurationError, Schema, field, validated
-from iauv_mission.config import PhaseSettings
+from iauv_mission.config import PhaseSettings, SequencerParameters
 from pydantic import BaseModel
 
 from iauv_control.config import ControlParameters
@@ -174,6 +174,11 @@ def load_mission_config(
         except ConfigurationError as error:
             problems += error.problems
         parameters[name] = tree
+    if not problems:  # what the sequencer checks across the two files it declares
+        try:
+            validated(SequencerParameters, merge(parameters["control"], parameters["sequencer"]), "parameters")
+        except ConfigurationError as error:
+            problems += error.problems
     if problems:
         raise ConfigurationError(problems)
     used = STACK_FILES if external_sim else tuple(FILES)

@@ -155,8 +155,9 @@
       # Once all three touch, each finger's share of the grip can be set so that the contact forces
       # balance (iauv_control.grip_balance, no share below this floor): equal forces push an object
       # gripped off its axis towards the widest gap between the fingers. 1 presses all with the grip, as
-      # the paper does; the campaigns of docs/results.md ("The grip's balance") measured 0.5, which is
-      # not the default until the reliability campaign has run with it.
+      # the paper does. Below 1 it must exceed the sequencer's grip_fraction (0.6), or a finger at its
+      # floor would never count as gripping; docs/results.md ("The grip's balance") measured 0.65, which
+      # is not the default until the reliability campaign has run with it.
       balance_floor: 1.0
 
     # The object's pose in world from the camera's estimates (iauv_control.object_track): a Kalman

@@ -47,3 +47,13 @@ class SequencerParameters(ControlParameters):
 
     participants: list[str] = field("nodes whose readiness makes the stack ready")
     phases: PhaseSettings
+
+    @model_validator(mode="after")
+    def _balanced_fingers_count_as_gripping(self) -> SequencerParameters:
+        floor = self.gripper.balance_floor
+        if floor < 1.0 and floor <= self.phases.grip_fraction:
+            raise ValueError(
+                f"gripper.balance_floor ({floor}) must exceed phases.grip_fraction ({self.phases.grip_fraction}):"
+                " a finger balanced down to its floor would never count as gripping"
+            )
+        return self
