@@ -25,6 +25,6 @@ def test_a_balanced_grip_keeps_the_object_it_closed_on_off_its_axis(tmp_path: Pa
     metrics = run["metrics"]
     assert metrics["final_phase"] == "COMPLETED", (metrics["final_reason"], run["stderr"][-3000:])
     assert metrics["grasp"]["held_at_end"] and metrics["grasp"]["lift_at_end"] >= 0.05
-    # 1.65-1.95 cm over the carry's last second with the even grip, 0.55-0.6 cm balanced
+    # 1.65-1.95 cm over the carry's last second with the even grip, 0.55-0.6 cm balanced (floor 0.5)
     completed = phase_start(run["transitions"], "COMPLETED")
     assert palm_offset_from_the_axis(run["out"], completed + 0.5) < 0.01

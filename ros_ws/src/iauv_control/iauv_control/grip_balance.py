@@ -37,11 +37,10 @@ def circle_centre(points: Array) -> Array | None:
     (nearly) in line."""
     a, b, c = (np.asarray(p, dtype=float) for p in points)
     ab, ac = b - a, c - a
-    det = 2.0 * (ab[0] * ac[1] - ab[1] * ac[0])
-    scale = max(float(ab @ ab), float(ac @ ac))
-    if abs(det) <= 1e-9 * scale:
-        return None
+    det = 2.0 * _cross(ab, ac)
     ab2, ac2 = float(ab @ ab), float(ac @ ac)
+    if abs(det) <= 1e-9 * max(ab2, ac2):
+        return None
     offset = np.array([ac[1] * ab2 - ab[1] * ac2, ab[0] * ac2 - ac[0] * ab2]) / det
     return a + offset
 
