@@ -157,12 +157,18 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
     ]
 
 
-def test_the_balanced_perception_campaign_runs_the_perception_campaigns_missions_with_the_balance_only() -> None:
-    """campaigns/perception_balanced.yaml copies perception.yaml's runs so that the two compare."""
-    plain, balanced = (
-        yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in ("perception.yaml", "perception_balanced.yaml")
-    )
+@pytest.mark.parametrize(
+    ("plain_spec", "balanced_spec"),
+    [("perception.yaml", "perception_balanced.yaml"), ("reliability.yaml", "reliability_balanced.yaml")],
+)
+def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_only(
+    plain_spec: str, balanced_spec: str
+) -> None:
+    """Each *_balanced.yaml copies its plain campaign's runs so that the two compare run by run."""
+    plain, balanced = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in (plain_spec, balanced_spec))
     assert balanced["grid"] == plain["grid"] and balanced["draws"] == plain["draws"]
     parameters = balanced["config"]["parameters"]
     assert parameters.pop("control") == {"gripper": {"balance_floor": 0.65}}
-    assert balanced["config"] == plain["config"]
+    if not parameters:
+        del balanced["config"]["parameters"]
+    assert balanced["config"] == plain.get("config", {})
