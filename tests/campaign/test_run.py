@@ -38,6 +38,7 @@ def mission_folder(root: Path, phase: str, transitions: list[str]) -> Path:
         "grasp": {"lift_at_end": 0.15, "held_at_end": True, "finger_force_max": [14.0, 15.5, 13.0]},
         "vehicle": {"pose_error": {"x": {"max_abs": 0.004}}},
         "arm": {"overall": {"rms": 0.05}},
+        "perception": {"position_error_median": 0.006, "position_error_p95": 0.03, "angle_error_median": 0.02},
     }
     (folder / "mission" / "metrics.json").write_text(json.dumps(metrics))
     return folder
@@ -49,6 +50,7 @@ def test_a_runs_row_carries_its_variables_outcome_and_figures(tmp_path: Path) ->
     assert row["var_seed"] == 2 and row["var_current"] == "[0.1, 0.0, 0.0]"
     assert (row["status"], row["outcome"], row["completed"], row["aborted_in"]) == ("ok", "ABORTED", False, "GRASPING")
     assert (row["lift_at_end"], row["max_x_error"], row["max_finger_force"]) == (0.15, 0.004, 15.5)
+    assert (row["pose_error_median"], row["pose_error_p95"], row["pose_angle_error_median"]) == (0.006, 0.03, 0.02)
     assert (row["command_latency_p99_ms"], row["wall_time"], row["folder"]) == (12.5, 42.0, "runs/0003-abc")
 
 

@@ -8,10 +8,17 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from iauv_common.parameter_files import merge
 from iauv_mission.report import analysis_end_ns, bag_of, mission_context
-from iauv_mission.report.metrics import end_warnings, forward_speed_text, reference_minus_truth, start_warnings
+from iauv_mission.report.metrics import (
+    end_warnings,
+    errors_in_camera,
+    forward_speed_text,
+    reference_minus_truth,
+    start_warnings,
+)
 from iauv_mission.report.series import Trajectory
 
 from iauv_tools.launch.mission_config import parameter_file
@@ -92,3 +99,21 @@ def test_a_bag_that_lost_the_simulators_last_ticks_shows_no_pose_error_it_never_
     assert lost.startswith("ground truth ends 0.42 s before the stack's last reference")
     assert end_warnings(straight_run(24.40), straight_run(24.40)) == []
     assert end_warnings(straight_run(24.38), straight_run(24.40)) == []  # a tick or two at the very end
+
+
+def test_a_pose_estimate_is_judged_in_the_camera_by_its_position_and_its_rotation() -> None:
+    """errors_in_camera: the truth is the object seen from the true camera; an estimate 3 mm off along the
+    camera's axis and turned 2 degrees about the object's own axis is 3 mm and 2 degrees off, wherever
+    camera and object are in the world."""
+    camera = pin.SE3(pin.exp3(np.array([0.3, -1.2, 0.5])), np.array([4.0, -2.0, -0.3]))
+    obj = pin.SE3(pin.exp3(np.array([0.0, 0.0, 0.7])), np.array([5.0, -1.5, -0.6]))
+    truth = camera.actInv(obj)
+    turned = truth.rotation @ pin.exp3(np.array([0.0, 0.0, np.radians(2.0)]))
+    estimate = pin.SE3(turned, truth.translation + np.array([0.0, 0.0, 0.003]))
+    exact = pin.SE3ToXYZQUAT(truth)
+    off = pin.SE3ToXYZQUAT(estimate)
+    position, angle = errors_in_camera(
+        [camera, camera], [obj, obj], np.array([exact[:3], off[:3]]), np.array([exact[3:], off[3:]])
+    )
+    assert position == pytest.approx([0.0, 0.003], abs=1e-12)
+    assert angle == pytest.approx([0.0, np.radians(2.0)], abs=1e-9)

@@ -95,22 +95,40 @@ def phase_start(series: MissionSeries, name: str) -> float | None:
     return next((t for t, n, _ in series.phases if n == name), None)
 
 
-def estimate_errors(series: MissionSeries) -> np.ndarray:
-    """Position error [m] of each pose estimate: the object in camera_optical from POSIT against the
-    truth (true vehicle pose and encoders for the camera, the simulator's object pose)."""
+def errors_in_camera(
+    cameras: list[pin.SE3], objects: list[pin.SE3], positions: np.ndarray, orientations: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each pose estimate against the truth: its position error [m] and rotation error [rad].
+
+    Args: cameras and objects: the true camera_optical and object placements in world at each
+    estimate; positions (N x 3) [m] and orientations (N x 4, quaternions x y z w): the estimated object
+    in camera_optical."""
+    position, angle = np.zeros(len(cameras)), np.zeros(len(cameras))
+    for k, (camera, obj) in enumerate(zip(cameras, objects, strict=True)):
+        truth = camera.actInv(obj)
+        position[k] = np.linalg.norm(truth.translation - positions[k])
+        angle[k] = np.linalg.norm(pin.log3(rotation_matrix(orientations[k]) @ truth.rotation.T))
+    return position, angle
+
+
+def estimate_errors(series: MissionSeries) -> tuple[np.ndarray, np.ndarray]:
+    """Position [m] and rotation [rad] error of each pose estimate (the object in camera_optical from
+    POSIT) against the truth (true vehicle pose and encoders for the camera, the simulator's object
+    pose)."""
     if not len(series.estimate_time) or not len(series.joint_time):
-        return np.zeros(0)
+        return np.zeros(0), np.zeros(0)
     robot = RobotModel(series.robot_description)
     vehicle, obj = series.vehicle.at(series.estimate_time), series.object.at(series.estimate_time)
     index = np.clip(np.searchsorted(series.joint_time, series.estimate_time + 1e-9) - 1, 0, len(series.joint_time) - 1)
-    errors = []
+    cameras, objects = [], []
     for k in range(len(series.estimate_time)):
         q = robot.configuration(dict(zip(series.joint_names, series.joint_positions[index[k]], strict=True)))
-        camera = pin.SE3(rotation_matrix(vehicle.orientation[k]), vehicle.position[k]) * robot.placement_in_base(
-            q, "camera_optical"
+        cameras.append(
+            pin.SE3(rotation_matrix(vehicle.orientation[k]), vehicle.position[k])
+            * robot.placement_in_base(q, "camera_optical")
         )
-        errors.append(float(np.linalg.norm(camera.actInv(obj.position[k]) - series.estimate_camera_position[k])))
-    return np.array(errors)
+        objects.append(pin.SE3(rotation_matrix(obj.orientation[k]), obj.position[k]))
+    return errors_in_camera(cameras, objects, series.estimate_camera_position, series.estimate_camera_orientation)
 
 
 def end_warnings(reference: Trajectory, truth: Trajectory) -> list[str]:
@@ -211,12 +229,19 @@ def compute_metrics(series: MissionSeries, context: MissionContext) -> dict[str,
         }
     metrics["arm"] = {"per_phase": per_phase, "overall": stats(np.linalg.norm(arm_error, axis=1))}
     # Perception.
-    estimates = estimate_errors(series)
+    position, angle = estimate_errors(series)
+
+    def figure(errors: np.ndarray, reduce: Any) -> float:
+        return float(reduce(errors)) if errors.size else float("nan")
+
     metrics["perception"] = {
         "frames": int(len(series.pose_time)),
         "frames_with_pose": int(np.sum(series.pose_valid)),
-        "position_error_median": float(np.median(estimates)) if estimates.size else float("nan"),
-        "position_error_max": float(np.max(estimates)) if estimates.size else float("nan"),
+        "position_error_median": figure(position, np.median),
+        "position_error_p95": figure(position, lambda e: np.percentile(e, 95)),
+        "position_error_max": figure(position, np.max),
+        "angle_error_median": figure(angle, np.median),  # [rad]
+        "angle_error_p95": figure(angle, lambda e: np.percentile(e, 95)),
     }
     metrics["summary"] = summary(metrics)
     return metrics
@@ -234,8 +259,9 @@ def summary(m: dict[str, Any]) -> list[str]:
         forward_speed_text(v) + "; max x-error "
         f"{100 * v['pose_error']['x']['max_abs']:.2f} cm, max pitch error {pitch:.2f} deg",
         f"arm position error rms {100 * arm['rms']:.2f} cm (max {100 * arm['max_abs']:.2f} cm); "
-        f"pose estimates {perception['frames_with_pose']}/{perception['frames']} frames, median error "
-        f"{1000 * perception['position_error_median']:.1f} mm",
+        f"pose estimates {perception['frames_with_pose']}/{perception['frames']} frames, error median "
+        f"{1000 * perception['position_error_median']:.1f} mm, p95 {1000 * perception['position_error_p95']:.1f} mm, "
+        f"{np.degrees(perception['angle_error_median']):.2f} deg",
     ]
     if "timing" in m:
         lines.append(timing_line(m["timing"]))
