@@ -7,6 +7,7 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from iauv_common.parameter_files import package_defaults
@@ -14,6 +15,7 @@ from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.spec import expand, load_spec, select_runs
 from iauv_tools.environment import REPO
+from tests.support.configuration import object_model
 
 DEFAULTS = package_defaults("iauv_sim", "scenario") | package_defaults("iauv_sim", "iauv")
 PAPER = {"name": "paper", "grid": {"speed": [0.1, 0.2, 0.25], "sensors": ["ideal", "noisy"], "seed": [1, 2, 3, 4]}}
@@ -172,3 +174,25 @@ def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_
     if not parameters:
         del balanced["config"]["parameters"]
     assert balanced["config"] == plain.get("config", {})
+
+
+def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_markers_and_camera_only() -> None:
+    """campaigns/eyes_spread.yaml differs from eyes.yaml in the markers' positions and the camera's field
+    of view only, and its markers stay on the object: the top four on its top face, the side four on its
+    lateral surface, each disk whole."""
+    plain, spread = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in ("eyes.yaml", "eyes_spread.yaml"))
+    assert spread["grid"] == plain["grid"] and "config" not in plain
+    parameters = spread["config"]["parameters"]
+    assert parameters["simulator"] == {"sensors": {"camera": {"horizontal_fov": pytest.approx(np.radians(50.0))}}}
+    assert list(parameters["object"]["object"]) == ["markers"]
+    assert list(parameters["object"]["object"]["markers"]) == ["positions"]
+    obj = object_model()
+    positions = np.reshape(parameters["object"]["object"]["markers"]["positions"], (-1, 3))
+    assert len(positions) == len(obj.markers.names)
+    radius, half_length, disk = obj.radius, 0.5 * obj.length, obj.markers.radius
+    for name, p in zip(obj.markers.names, positions, strict=True):
+        if name.startswith("top"):
+            assert p[2] == pytest.approx(half_length) and np.hypot(p[0], p[1]) + disk <= radius
+        else:
+            assert np.hypot(p[0], p[1]) == pytest.approx(radius, rel=1e-5)
+            assert abs(p[2]) + disk <= half_length
