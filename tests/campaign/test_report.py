@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from iauv_tools.campaign.report import write_campaign_report
-from iauv_tools.campaign.results import write_tables
+from iauv_tools.campaign.report import POSE_FIGURE_NAMES, write_campaign_report
+from iauv_tools.campaign.results import POSE_TARGETS, write_tables
 
 
 def rows() -> list[dict]:
@@ -37,6 +37,9 @@ def rows() -> list[dict]:
                 "sim_time": 24.0,
                 "host": "here",
                 "folder": f"runs/000{index}-r{index}",
+                "pose_error_median": 0.004 + 0.001 * index,
+                "pose_error_p95": 0.018,
+                "pose_angle_error_median": 0.02,
             }
         )
     return out
@@ -51,6 +54,9 @@ def test_the_report_gives_the_rate_cells_aborts_and_figures_of_the_rows(tmp_path
     assert "<td>LIFTING</td><td>grasp slipping</td><td>1</td>" in page
     assert "<td>COMPLETED</td><td>not held at the end</td><td>1</td>" in page
     assert 'href="runs/0003-r3"' in page
+    assert "2 of 4 runs meet all three." in page  # median error 4, 5, 6 and 7 mm against 5 mm
+    assert "<td>position error, median</td><td>≤ 5.0 mm</td><td>2/4</td><td>5.5 mm</td><td>4.0 mm – 7.0 mm</td>" in page
+    assert set(POSE_FIGURE_NAMES) == set(POSE_TARGETS)
     figures = {p.name for p in (tmp_path / "figures").iterdir()}
     assert {"success_speed_current.png", "x_error_and_lift_per_speed.png", "outcome_by_speed.png"} <= figures
     assert page.count("data:image/png;base64,") == len(figures)

@@ -5,14 +5,17 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import pytest
 
 from iauv_tools.campaign.results import (
+    POSE_TARGETS,
     abort_reasons,
     cells,
     collect_rows,
+    pose_estimate_figures,
     read_table,
     swept_variables,
     wilson_interval,
@@ -90,3 +93,23 @@ def test_tables_hold_every_column_of_every_row(tmp_path: Path) -> None:
     assert back[0]["lift_at_end"] == 0.16 and back[1]["lift_at_end"] is None
     with open(tmp_path / "results.csv") as file:
         assert [r["run_id"] for r in csv.DictReader(file)] == ["r0", "r1"]
+
+
+def test_target_6_counts_the_runs_within_each_figure_and_those_within_all_three() -> None:
+    """pose_estimate_figures: a run without figures (an old row, or no estimate: NaN) counts in none."""
+    rows = [
+        {"pose_error_median": 0.004, "pose_error_p95": 0.018, "pose_angle_error_median": math.radians(1.0)},
+        {"pose_error_median": 0.006, "pose_error_p95": 0.019, "pose_angle_error_median": math.radians(1.5)},
+        {"pose_error_median": 0.003, "pose_error_p95": 0.035, "pose_angle_error_median": math.radians(2.5)},
+        {"pose_error_median": float("nan"), "pose_error_p95": float("nan"), "pose_angle_error_median": float("nan")},
+        {},
+    ]
+    figures, runs, meeting = pose_estimate_figures(rows)
+    by_name = {f["figure"]: f for f in figures}
+    assert set(by_name) == set(POSE_TARGETS)
+    assert (by_name["pose_error_median"]["within"], by_name["pose_error_median"]["runs"]) == (2, 3)
+    assert by_name["pose_error_median"]["median"] == pytest.approx(0.004)
+    assert (by_name["pose_error_p95"]["within"], by_name["pose_error_p95"]["high"]) == (2, 0.035)
+    assert by_name["pose_angle_error_median"]["within"] == 2
+    assert (runs, meeting) == (3, 1)
+    assert pose_estimate_figures([{}]) == ([], 0, 0)

@@ -26,7 +26,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from iauv_common.atomic_files import write_text_atomically
 
-from iauv_tools.campaign.results import abort_reasons, cells, read_table, swept_variables, wilson_interval
+from iauv_tools.campaign.results import (
+    abort_reasons,
+    cells,
+    pose_estimate_figures,
+    read_table,
+    swept_variables,
+    wilson_interval,
+)
 from iauv_tools.campaign.success import LIFTED_HEIGHT, MIN_SPEED_RATIO
 from iauv_tools.cli import build_parser
 
@@ -126,6 +133,18 @@ def _number(value: Any, scale: float = 1.0, digits: int = 2) -> str:
     return "" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value * scale:.{digits}f}"
 
 
+POSE_FIGURE_NAMES = {
+    "pose_error_median": "position error, median",
+    "pose_error_p95": "position error, 95th percentile",
+    "pose_angle_error_median": "rotation error, median",
+}
+
+
+def _pose_value(figure: str, value: float) -> str:
+    """A pose figure in mm or degrees."""
+    return f"{math.degrees(value):.2f}°" if "angle" in figure else f"{1000 * value:.1f} mm"
+
+
 def _embed(path: Path) -> str:
     data = base64.b64encode(path.read_bytes()).decode()
     image = f'<img src="data:image/png;base64,{data}" alt="{path.stem}">'
@@ -160,6 +179,23 @@ def write_campaign_report(out: Path, name: str | None = None, publish: Path | No
         for c in table
     ]
     aborts = [[html.escape(p), html.escape(r), str(n)] for p, r, n in abort_reasons(rows)]
+    pose_figures, pose_runs, pose_meeting = pose_estimate_figures(rows)
+    pose_rows = [
+        [
+            POSE_FIGURE_NAMES[f["figure"]],
+            f"≤ {_pose_value(f['figure'], f['limit'])}",
+            f"{f['within']}/{f['runs']}",
+            _pose_value(f["figure"], f["median"]),
+            f"{_pose_value(f['figure'], f['low'])} – {_pose_value(f['figure'], f['high'])}",
+        ]
+        for f in pose_figures
+    ]
+    pose_section = (
+        f"<p>{pose_meeting} of {pose_runs} runs meet all three.</p>"
+        + _table(["over a run's estimates", "target", "runs within", "median over the runs", "range"], pose_rows)
+        if pose_rows
+        else "<p>no pose estimate figures in these runs' results</p>"
+    )
 
     def link(row: dict[str, Any]) -> str:
         if publish is not None:
@@ -192,6 +228,7 @@ judged in the world: COMPLETED, the object held at the end and lifted at least
 {100 * LIFTED_HEIGHT:.0f} cm, the forward speed never below {MIN_SPEED_RATIO:.0%} of cruise, the
 fingertip forces within their limit.</p>
 <h2>Success per cell</h2>{_table(keys + ["succeeded", "rate", "Wilson 95%"], cell_rows)}
+<h2>Pose estimates against the truth (issue 15, target 6)</h2>{pose_section}
 <h2>Why runs failed, by phase</h2>{_table(["phase", "reason", "runs"], aborts) if aborts else "<p>none</p>"}
 <h2>Slowest runs</h2>{_table(run_header, [run_cells(r) for r in slowest])}
 <h2>Worst runs (max x-error)</h2>{_table(run_header, [run_cells(r) for r in worst])}

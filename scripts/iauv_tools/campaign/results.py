@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import statistics
 from collections import Counter, defaultdict
 from pathlib import Path
 from typing import Any
@@ -19,6 +20,9 @@ from iauv_tools.campaign.run import RESULT
 from iauv_tools.campaign.success import shortfalls
 
 Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
+# Issue 15, target 6: over a mission's pose estimates, the median position error, its 95th percentile and
+# the median rotation error at most these [m, m, rad].
+POSE_TARGETS = {"pose_error_median": 0.005, "pose_error_p95": 0.020, "pose_angle_error_median": math.radians(2.0)}
 
 
 def wilson_interval(successes: int, runs: int, z: float = Z95) -> tuple[float, float]:
@@ -105,3 +109,33 @@ def abort_reasons(rows: list[dict[str, Any]]) -> list[tuple[str, str, int]]:
         phase = row["aborted_in"] or row["outcome"]
         counts[(phase, (row["reason"] or "").splitlines()[-1][:160] if row["reason"] else "")] += 1
     return [(phase, reason, n) for (phase, reason), n in counts.most_common()]
+
+
+def pose_estimate_figures(rows: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], int, int]:
+    """Target 6 over the runs whose metrics have pose estimates: for each of POSE_TARGETS's figures, how
+    many of them meet it, and its median and range over them [m or rad]; then how many runs have all
+    three figures and how many of those meet all three."""
+
+    def value(row: dict[str, Any], key: str) -> float | None:
+        v = row.get(key)
+        return None if v is None or math.isnan(float(v)) else float(v)
+
+    figures = []
+    for key, limit in POSE_TARGETS.items():
+        values = [v for v in (value(r, key) for r in rows) if v is not None]
+        if values:
+            within = sum(v <= limit for v in values)
+            figures.append(
+                {
+                    "figure": key,
+                    "limit": limit,
+                    "runs": len(values),
+                    "within": within,
+                    "median": statistics.median(values),
+                    "low": min(values),
+                    "high": max(values),
+                }
+            )
+    complete = [r for r in rows if all(value(r, k) is not None for k in POSE_TARGETS)]
+    meeting = sum(all(value(r, k) <= limit for k, limit in POSE_TARGETS.items()) for r in complete)
+    return figures, len(complete), meeting
