@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from iauv_tools.launch.mission import STACK
 from iauv_tools.launch.mission_config import load_mission_config, parameter_file
 from tests.support.missions import IAUV, MissionRunner
 
@@ -97,18 +98,34 @@ def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_p
     assert not left, f"left behind: {left}"
 
 
-def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
-    """Our simulator started by hand with the parameters a mission with ideal sensors gives it, and the
-    mission told it is external: the start-up handshake decides the first tick."""
-    out = tmp_path / "out"
-    config = load_mission_config(None, "ideal", 0.2, 1, None)
+def start_external_simulator(tmp_path: Path) -> subprocess.Popen:
+    """Our simulator started by hand, as a third party's would be, with the parameters a mission with ideal
+    sensors at 0.2 m/s gives it; its output goes to tmp_path/simulator.log."""
     parameters = tmp_path / "simulator.yaml"
-    parameters.write_text(parameter_file(config.parameters["simulator"] | config.parameters["object"]))
-    simulator = subprocess.Popen(
-        [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    if not parameters.exists():
+        config = load_mission_config(None, "ideal", 0.2, 1, None)
+        parameters.write_text(parameter_file(config.parameters["simulator"] | config.parameters["object"]))
+    with (tmp_path / "simulator.log").open("a") as log:
+        return subprocess.Popen(
+            [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
+            stdout=log,
+            stderr=subprocess.STDOUT,
+        )
+
+
+def stop(simulator: subprocess.Popen) -> None:
+    simulator.send_signal(signal.SIGINT)
+    try:
+        simulator.wait(60)
+    except subprocess.TimeoutExpired:
+        simulator.kill()
+        simulator.wait(10)
+
+
+def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
+    """The mission told its simulator is external: the start-up handshake decides the first tick."""
+    out = tmp_path / "out"
+    simulator = start_external_simulator(tmp_path)
     try:
         result = subprocess.run(
             [IAUV, "mission", "--external-sim", "--sensors", "ideal", "--out", str(out), "--quiet"],
@@ -117,13 +134,54 @@ def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
             timeout=900,
         )
     finally:
-        simulator.send_signal(signal.SIGINT)
-        simulator.wait(60)
+        stop(simulator)
         kill_leftovers(out)
     metrics = json.loads((out / "metrics.json").read_text())
     assert result.returncode == 0, result.stderr[-3000:]
     assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]
     assert not (out / "params" / "simulator.yaml").exists(), "our simulator was configured, not the external one"
+
+
+def test_an_external_simulator_that_restarts_mid_run_is_followed_and_the_mission_starts_over(tmp_path: Path) -> None:
+    """Issue 14's acceptance: the simulator is stopped once the mission is TRACKING and a new one starts at
+    t = 0. The stack's processes live on (the orchestrator would abort on any exit), every ticked node
+    logs the restart and resets, the sequencer starts the mission over from NAVIGATION
+    (docs/interfaces.md, "Restarts"), and the mission completes in the new session."""
+    out = tmp_path / "out"
+    simulator = start_external_simulator(tmp_path)
+    mission = start_mission(out, "--external-sim", "--sensors", "ideal")  # the stack composed in one process
+    seen: list[str] = []
+    try:
+        for line in mission.stderr:  # progress lines, every 2 s of wall time
+            seen.append(line)
+            if "TRACKING" in line:
+                break
+        assert mission.poll() is None, "".join(seen)[-3000:]
+        stack = processes_naming("iauv_common/container", str(out))
+        stop(simulator)
+        simulator = start_external_simulator(tmp_path)
+        for line in mission.stderr:
+            seen.append(line)
+            if "POSITIONING" in line:  # well into the new session
+                break
+        after = processes_naming("iauv_common/container", str(out))
+        _, rest = mission.communicate(timeout=900)
+    finally:
+        stop(simulator)
+        kill_leftovers(out)
+    errors = "".join(seen) + rest
+    outcome = json.loads((out / "mission.json").read_text())
+    phases = [t["phase"] for t in outcome["transitions"]]
+    assert mission.returncode == 0 and outcome["phase"] == "COMPLETED", errors[-3000:]
+    assert outcome["restarts"] == 1 and phases.index("RESTART") > phases.index("TRACKING"), phases
+    assert phases[phases.index("RESTART") + 1] == "NAVIGATION", phases
+    assert stack and after == stack, f"the stack's process was {stack} before the restart, {after} after"
+    log = (out / "logs" / "stack.log").read_text()
+    for _, node, _ in STACK:
+        said = [line for line in log.splitlines() if f"[iauv.{node}]: the simulator started a new session" in line]
+        assert len(said) == 1 and "restart 1, the old session's inputs and the state reset" in said[0], node
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]
 
 
 def test_report_redraws_the_metrics_and_figures_from_the_bag(missions: MissionRunner, tmp_path: Path) -> None:
