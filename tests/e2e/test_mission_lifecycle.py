@@ -8,6 +8,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -18,6 +19,8 @@ from iauv_tools.launch.mission_config import load_mission_config, parameter_file
 from tests.support.missions import IAUV, MissionRunner
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
+# The stack's nodes that answer ticks (iauv_common.ros.ticked_node); the other two answer images and plans.
+TICKED = ("navigation", "vehicle_controller", "arm_controller", "gripper_controller", "sequencer")
 
 
 def processes_naming(text: str, *more: str) -> list[int]:
@@ -98,16 +101,24 @@ def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_p
     assert not left, f"left behind: {left}"
 
 
-def start_external_simulator(tmp_path: Path) -> subprocess.Popen:
+def start_external_simulator(tmp_path: Path, contract_v1: bool = False) -> subprocess.Popen:
     """Our simulator started by hand, as a third party's would be, with the parameters a mission with ideal
-    sensors at 0.2 m/s gives it; its output goes to tmp_path/simulator.log."""
+    sensors at 0.2 m/s gives it; its output goes to tmp_path/simulator.log. With `contract_v1`, as a
+    contract-v1 simulator (tests.support.v1_simulator) with v1's start: a publisher on every command topic,
+    then the settle time a mission needs (docs/interfaces.md, "Start-up")."""
     parameters = tmp_path / "simulator.yaml"
     if not parameters.exists():
         config = load_mission_config(None, "ideal", 0.2, 1, None)
-        parameters.write_text(parameter_file(config.parameters["simulator"] | config.parameters["object"]))
+        values = config.parameters["simulator"] | config.parameters["object"]
+        if contract_v1:
+            values |= {"startup": "peers", "startup_settle": 1.5}
+        parameters.write_text(parameter_file(values))
+    program = (
+        [sys.executable, "-m", "tests.support.v1_simulator"] if contract_v1 else [IAUV, "run", "iauv_sim", "simulator"]
+    )
     with (tmp_path / "simulator.log").open("a") as log:
         return subprocess.Popen(
-            [IAUV, "run", "iauv_sim", "simulator", "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
+            [*program, "--ros-args", "-r", "__ns:=/iauv", "--params-file", str(parameters)],
             stdout=log,
             stderr=subprocess.STDOUT,
         )
@@ -140,6 +151,32 @@ def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
     assert result.returncode == 0, result.stderr[-3000:]
     assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]
     assert not (out / "params" / "simulator.yaml").exists(), "our simulator was configured, not the external one"
+
+
+def test_a_simulator_of_contract_v1_is_taken_for_one_and_the_mission_completes(tmp_path: Path) -> None:
+    """Issue 14: a simulator that publishes no simulator/info and knows no handshake nor stamped thrust is
+    version 1; every node says so once and the stack works with it (unstamped thrust). Before, the
+    recorder waited for simulator/info for ever, the stack never became ready and the mission stayed IDLE."""
+    out = tmp_path / "out"
+    simulator = start_external_simulator(tmp_path, contract_v1=True)
+    try:
+        result = subprocess.run(
+            [IAUV, "mission", "--external-sim", "--sensors", "ideal", "--out", str(out), "--quiet"],
+            capture_output=True,
+            text=True,
+            timeout=900,
+        )
+    finally:
+        stop(simulator)
+        kill_leftovers(out)
+    assert result.returncode == 0, result.stderr[-3000:]
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]
+    log = (out / "logs" / "stack.log").read_text()
+    for node in TICKED:
+        said = [line for line in log.splitlines() if f"[iauv.{node}]: a tick without simulator/info" in line]
+        assert len(said) == 1 and "a contract v1 simulator" in said[0], node
+    assert metrics["counts"]["thrusters/command"] > 0 and "thrusters/command_stamped" not in metrics["counts"]
 
 
 def test_an_external_simulator_that_restarts_mid_run_is_followed_and_the_mission_starts_over(tmp_path: Path) -> None:

@@ -11,7 +11,10 @@ recording with exit status 3.
 
 With --ready-namespace NS it takes part in the stack's start-up handshake (docs/interfaces.md,
 "Start-up"): it publishes on NS/stack/node_ready that it is ready once it is subscribed, and matched, to
-every topic the simulator's NS/simulator/info lists, so that a bag never lacks the first tick.
+every topic the simulator's NS/simulator/info lists, so that a bag never lacks the first tick. A
+simulator that publishes joint_states and no simulator/info speaks contract version 1 ("Versions"): it
+knows no handshake and lists no topics, so the recorder is then ready once subscribed to its joint_states
+and to what the stack's nodes say they publish (such a simulator starts on its own, after its settle time).
 """
 
 from __future__ import annotations
@@ -161,11 +164,18 @@ class Recorder(LeanNode):
 
     def waiting_for(self) -> list[str]:
         """The topics of the simulator and of the stack's nodes that are not subscribed yet (with a publisher)."""
-        if self.simulator is None:
+        joint_states = f"{self.ready_namespace}/{contract.JOINT_STATES}"
+        if self.simulator is not None:
+            expected = set(self.simulator.published_topics)
+        elif self.count_publishers(f"{self.ready_namespace}/{contract.SIMULATOR_INFO}") or not self.count_publishers(
+            joint_states
+        ):
             return [f"{self.ready_namespace}/{contract.SIMULATOR_INFO}"]
+        else:  # a contract v1 simulator
+            expected = {joint_states}
         return [
             topic
-            for topic in sorted(set(self.simulator.published_topics) | self.announced)
+            for topic in sorted(expected | self.announced)
             if self.wanted(topic)
             and topic not in self.unknown
             and (

@@ -1,0 +1,55 @@
+"""Our simulator as a third party's contract-v1 simulator is (`../shared/interfaces.md`):
+`python -m tests.support.v1_simulator [--ros-args ...]`. It publishes no simulator/info, knows no
+thrusters/command_stamped and no start-up handshake: it starts once a publisher exists on every command
+topic and startup_settle has passed (run it with `-p startup:=peers`). The stack must take it for
+version 1, say so, and still work with it (docs/interfaces.md, "Versions")."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import rclpy
+from iauv_common import contract
+from rclpy.executors import ExternalShutdownException
+
+import iauv_sim.simulator_node as simulator_node
+
+
+class Unpublished:
+    """Where the v2 simulator has a publisher that a v1 simulator lacks: nothing reaches the graph."""
+
+    def publish(self, message: object) -> None:
+        pass
+
+
+class V1Simulator(simulator_node.Simulator):
+    def create_publisher(self, message_type: Any, topic: str, *args: Any, **kwargs: Any) -> Any:
+        if topic == contract.SIMULATOR_INFO:
+            return Unpublished()
+        return super().create_publisher(message_type, topic, *args, **kwargs)
+
+    def create_subscription(self, message_type: Any, topic: str, *args: Any, **kwargs: Any) -> Any:
+        if topic in (contract.THRUST_COMMAND_STAMPED, contract.STACK_READY):
+            return None
+        return super().create_subscription(message_type, topic, *args, **kwargs)
+
+
+def main(args: list[str]) -> int:
+    rclpy.init(args=args)
+    node = V1Simulator()
+    executor, thread = simulator_node.spin_in_background(node)
+    try:
+        node.run()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        thread.join(timeout=5.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
