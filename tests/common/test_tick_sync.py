@@ -133,6 +133,23 @@ def test_a_frame_whose_image_the_pose_estimator_never_got_is_not_waited_for_once
     assert sync.ready() == T2
 
 
+def test_frames_given_up_on_are_those_announced_before_the_newest_tick_and_a_late_result_still_counts() -> None:
+    """When no newer frame comes (the simulator waits for the stack, the stack for the lost frame's
+    result), the node gives the frames up after frame_patience (iauv_common.ros.ticked_node)."""
+    sync = TickSynchronizer(frames=True)
+    sync.start_tick(T0)
+    sync.announce(T0)
+    sync.answer(T0)
+    sync.start_tick(T1)
+    sync.announce(T1)  # the frame of the newest tick is not due yet
+    assert sync.give_up_frames() == [T0]
+    assert sync.ready() == T1 and sync.give_up_frames() == []
+    sync.answer(T1)
+    sync.frame_done(T0)  # a result that comes after all
+    sync.start_tick(T2)
+    assert sync.missing() == ["perception of the frame at 0.010 s"]
+
+
 def test_the_nearest_value_to_a_stamp_between_ticks_is_found_within_a_bound() -> None:
     buffer: StampedBuffer[str] = StampedBuffer()
     buffer.add(T0, "tick 0")

@@ -1,5 +1,6 @@
 """iauv_common.ros.ticked_node in lockstep: a tick waits for its sensor samples, gives up on one lost
-on its way after sensor_patience (and says so), and never gives up on the stack's own inputs."""
+on its way after sensor_patience (and says so), gives up on the perception of a frame whose image never
+reached the pose estimator after frame_patience, and never gives up on the stack's own inputs."""
 
 from __future__ import annotations
 
@@ -14,12 +15,13 @@ from iauv_common.ros.qos import RELIABLE, SENSOR
 from iauv_common.ros.ticked_node import Tick, TickedNode
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import CameraInfo, JointState
 
 from tests.support.ros_harness import Harness, harness, wait_for
 
 pytestmark = pytest.mark.process
 PATIENCE = package_defaults("iauv_common", "stack_node")["sensor_patience"]  # [s, wall]
+FRAME_PATIENCE = package_defaults("iauv_common", "stack_node")["frame_patience"]  # [s, wall]
 
 
 class Probe(TickedNode):
@@ -34,6 +36,18 @@ class Probe(TickedNode):
         self.answers.append(tick.stamp)
 
 
+class Watcher(TickedNode):
+    """Answers ticks once the perception of every frame announced before them is in."""
+
+    def __init__(self, **node_options: object) -> None:
+        super().__init__("watcher", perception=True, **node_options)
+        self.answers: list[int] = []
+        self.start_ticking()
+
+    def answer(self, tick: Tick) -> None:
+        self.answers.append(tick.stamp)
+
+
 class World(Node):
     """Publishes a tick's fingertip forces (of the fingers asked for), its joint_states and odometry."""
 
@@ -43,6 +57,7 @@ class World(Node):
         self.wrench = {f: self.create_publisher(WrenchStamped, topic, SENSOR) for f, topic in topics.items()}
         self.joints = self.create_publisher(JointState, contract.JOINT_STATES, SENSOR)
         self.odometry = self.create_publisher(Odometry, contract.NAVIGATION_ODOM_LOCAL, RELIABLE)
+        self.camera = self.create_publisher(CameraInfo, contract.CAMERA_INFO, SENSOR)
 
     def tick(self, stamp: int, fingers: tuple[str, ...]) -> None:
         for finger in fingers:
@@ -52,6 +67,12 @@ class World(Node):
         message = JointState()
         message.header.stamp = to_stamp(stamp)
         self.joints.publish(message)
+
+    def frame(self, stamp: int) -> None:
+        """A camera frame announced (its camera_info) whose image the pose estimator never gets."""
+        message = CameraInfo()
+        message.header.stamp = to_stamp(stamp)
+        self.camera.publish(message)
 
     def estimate(self, stamp: int) -> None:
         message = Odometry()
@@ -94,3 +115,21 @@ def test_the_stack_s_own_inputs_are_never_given_up_on() -> None:
         world.estimate(0)
         assert wait_for(lambda: probe.answers == [0])
         assert probe.sensor_gaps == 0
+
+
+def test_a_frame_whose_perception_never_comes_is_given_up_on_after_the_frame_patience_and_counted() -> None:
+    """The pose estimator stopped for 2 s lost the image sent meanwhile; no newer frame comes while the
+    lockstep waits, so without the patience the stack waited until the simulator gave up on it."""
+    with harness() as h:
+        options = {"context": h.context, "namespace": "iauv"}
+        watcher, world = h.add(Watcher(**options)), h.add(World(**options))
+        assert wait_for(lambda: world.camera.get_subscription_count() > 0 and world.joints.get_subscription_count() > 0)
+        time.sleep(0.5)  # the writers' side of the matching
+        world.frame(0)
+        world.tick(0, ())
+        assert wait_for(lambda: watcher.answers == [0])  # a frame is due from the tick after it
+        published = time.monotonic()
+        world.tick(10_000_000, ())
+        assert wait_for(lambda: watcher.answers == [0, 10_000_000], timeout=30.0)
+        assert time.monotonic() - published >= FRAME_PATIENCE  # it waited the patience first
+        assert watcher.frame_gaps == 1

@@ -1,8 +1,11 @@
 """Lockstep is reproducible by construction (issue 17, finding 2): two missions with the same seed and
 configuration record bit-identical stack outputs and ground truth, message by message, also while a
-CPU-heavy job runs beside the second one. The missions are cut short (TRACKING may last 1.5 s: the abort
-comes at about 6 s of sim time, after the camera, the pose estimator and the object track have been in
-the loop for 2 s).
+CPU-heavy job runs beside the second one and its whole stack is stopped for 1.5 s (SIGSTOP, then SIGCONT),
+as a machine loaded by two campaign missions and a test suite once stalled it for 1 s: its command writers
+stay alive by DDS liveliness, so the simulator awaits them (docs/interfaces.md, "Stepping"); before, the
+tick was stepped unanswered after lockstep_timeout and the run differed. The missions are cut short
+(TRACKING may last 1.5 s: the abort comes at about 6 s of sim time, after the camera, the pose estimator
+and the object track have been in the loop for 2 s).
 
 Compared: every recorded topic but the ones that carry wall-clock values by design (diagnostics and
 readiness stamps, simulator/info's session, rosout) and the planner's `planning_time` field, the wall
@@ -19,7 +22,10 @@ from __future__ import annotations
 
 import json
 import multiprocessing
+import os
+import signal
 import subprocess
+import time
 from collections import defaultdict
 from pathlib import Path
 
@@ -28,6 +34,7 @@ from iauv_common.message_definitions import stack_typestore
 from iauv_common.parameter_files import package_defaults
 
 from iauv_tools.bags.read import iter_messages
+from tests.e2e.test_mission_lifecycle import kill_leftovers, processes_naming, wait_for
 from tests.support.missions import IAUV
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
@@ -41,14 +48,24 @@ PLANS = ("/iauv/grasp/plan", "/iauv/grasp/plan_object")
 TICK = package_defaults("iauv_sim", "scenario")["control_period"]  # [s]
 
 
-def run(out: Path, config: Path) -> None:
-    result = subprocess.run(
-        [IAUV, "mission", "--config", str(config), "--out", str(out), "--quiet", "--no-report", "--seed", "7"],
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert (out / "mission.json").is_file(), result.stderr[-3000:]
+def run(out: Path, config: Path, stall: float = 0.0) -> None:
+    """A mission; with `stall`, its stack's process stopped for `stall` wall seconds 3 s after tick 0."""
+    command = [IAUV, "mission", "--config", str(config), "--out", str(out), "--quiet", "--no-report", "--seed", "7"]
+    mission = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        if stall:
+            log = out / "logs" / "simulator.log"
+            assert wait_for(lambda: log.exists() and "first tick: stepping" in log.read_text(), 300)
+            time.sleep(3.0)
+            stack = processes_naming("iauv_common/container", str(out))
+            assert len(stack) == 1 and mission.poll() is None, stack
+            os.kill(stack[0], signal.SIGSTOP)
+            time.sleep(stall)
+            os.kill(stack[0], signal.SIGCONT)
+        _, errors = mission.communicate(timeout=900)
+    finally:
+        kill_leftovers(out)
+    assert (out / "mission.json").is_file(), errors[-3000:]
 
 
 def recorded(bag: Path) -> tuple[dict[str, list[bytes]], dict[str, dict[int, bytes]]]:
@@ -74,8 +91,6 @@ def recorded(bag: Path) -> tuple[dict[str, list[bytes]], dict[str, dict[int, byt
 
 
 def burn(seconds: float) -> None:
-    import time
-
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         sum(i * i for i in range(10_000))
@@ -89,7 +104,7 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
     for burner in burners:
         burner.start()
     try:
-        run(tmp_path / "second", config)
+        run(tmp_path / "second", config, stall=1.5)
     finally:
         for burner in burners:
             burner.terminate()
@@ -114,6 +129,8 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
         json.loads((tmp_path / name / "mission.json").read_text())["transitions"] for name in ("first", "second")
     ]
     assert endings[0] == endings[1]
+    timing = json.loads((tmp_path / "second" / "mission.json").read_text())["timing"]
+    assert timing["unanswered_ticks"] == 0, timing  # the stalled stack was awaited
     end_ticks = round(endings[0][-1]["time"] / TICK)
     assert min(len(first["/iauv/joint_states"]), len(second["/iauv/joint_states"])) > end_ticks
     for topic in sorted(first):

@@ -16,7 +16,7 @@ ONE = np.ones(3)
 
 
 def gate(realtime: bool = False, wait: float = 2.0) -> CommandGate:
-    return CommandGate(ACTUATORS, wait, wait, 50 * TICK, TICK, 0.01, realtime=realtime)
+    return CommandGate(ACTUATORS, wait, wait, 30.0, 50 * TICK, TICK, 0.01, realtime=realtime)
 
 
 def answer_all(g: CommandGate, tick: int, value: float = 1.0) -> None:
@@ -88,7 +88,7 @@ def step(g: CommandGate, k: int, answering: tuple[str, ...]) -> tuple[list[str],
 def test_a_silent_actuator_is_no_longer_waited_for_and_reaches_its_safe_state() -> None:
     """The wait is long (1 s) so that telling a wait from none does not depend on the machine's load:
     a test process left out by the scheduler for tens of milliseconds once failed a 50 ms version."""
-    g = CommandGate(ACTUATORS, 1.0, 1.0, 3 * TICK, TICK, 0.01, realtime=False)
+    g = CommandGate(ACTUATORS, 1.0, 1.0, 30.0, 3 * TICK, TICK, 0.01, realtime=False)
     for k in range(6):
         missing, waited, commands = step(g, k, (ARM, GRIPPER, THRUSTERS) if k == 0 else (ARM, GRIPPER))
         if k == 1:
@@ -107,7 +107,7 @@ def test_a_first_answer_is_awaited_longer_than_any_later_one() -> None:
     """The stack's first pass through a tick does one-time work: tick 0 waits first_wait_timeout (here
     30 s) for each actuator's first answer (the gripper's comes after 0.15 s, past wait_timeout's
     0.05 s); later ticks wait wait_timeout."""
-    g = CommandGate(ACTUATORS, 0.05, 30.0, 50 * TICK, TICK, 0.01, realtime=False)
+    g = CommandGate(ACTUATORS, 0.05, 30.0, 30.0, 50 * TICK, TICK, 0.01, realtime=False)
     g.open(0)
     g.offer(THRUSTERS, 0, ONE)
     g.offer(ARM, 0, ONE)
@@ -120,7 +120,7 @@ def test_a_first_answer_is_awaited_longer_than_any_later_one() -> None:
 
 
 def test_an_actuator_that_never_answers_is_silenced_after_the_first_wait_and_not_awaited_long_again() -> None:
-    g = CommandGate(ACTUATORS, 0.05, 1.0, 50 * TICK, TICK, 0.01, realtime=False)
+    g = CommandGate(ACTUATORS, 0.05, 1.0, 30.0, 50 * TICK, TICK, 0.01, realtime=False)
     missing, waited, _ = step(g, 0, (THRUSTERS, ARM))
     assert missing == [GRIPPER] and waited >= 0.95
     for k in (1, 2):
@@ -133,8 +133,27 @@ def test_an_actuator_that_never_answers_is_silenced_after_the_first_wait_and_not
     assert missing == [GRIPPER] and 0.04 <= waited < 0.9
 
 
+def test_a_live_actuator_is_awaited_past_the_wait_timeout_and_one_that_dies_no_longer() -> None:
+    """A controller whose writer is alive by liveliness is slow, not dead: its answer after 0.3 s (six
+    wait_timeouts) still answers its tick, so a stalled stack leaves no tick unanswered. Once its writer
+    loses its liveliness (a process that died) the wait under way ends at once."""
+    g = CommandGate(ACTUATORS, 0.05, 0.05, 30.0, 50 * TICK, TICK, 0.01, realtime=False)
+    assert step(g, 0, ACTUATORS)[0] == []
+    g.set_live(THRUSTERS, "thrusters/command_stamped", True)
+    g.open(TICK)
+    g.offer(ARM, TICK, ONE)
+    g.offer(GRIPPER, TICK, ONE)
+    threading.Timer(0.3, g.offer, (THRUSTERS, TICK, ONE)).start()
+    assert g.wait() == []
+    g.close(TICK)
+    threading.Timer(0.3, g.set_live, (THRUSTERS, "thrusters/command_stamped", False)).start()
+    missing, waited, _ = step(g, 2, (ARM, GRIPPER))
+    assert missing == [THRUSTERS] and 0.25 <= waited < 15.0
+    assert g.timing()["unanswered_ticks"] == 1  # tick 2 only
+
+
 def test_when_every_actuator_is_silent_a_tick_waits_for_any_of_them() -> None:
-    g = CommandGate(ACTUATORS, 0.05, 0.05, 3 * TICK, TICK, 0.01, realtime=False)
+    g = CommandGate(ACTUATORS, 0.05, 0.05, 30.0, 3 * TICK, TICK, 0.01, realtime=False)
     g.open(0)
     assert g.wait() == list(ACTUATORS)
     g.close(0)

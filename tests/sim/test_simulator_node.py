@@ -3,6 +3,9 @@ silent controllers and their safe state, stamped commands, bad commands, sensor 
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -298,6 +301,30 @@ def test_a_silent_controller_is_no_longer_waited_for_and_its_actuators_go_to_the
         held = simulator.hold["arm"]
         assert np.max(np.abs(simulator.model.joint_positions()[:7] - held)) < 0.15  # the arm holds where it was
         assert time.monotonic() - start > 1.0
+
+
+@pytest.mark.parametrize("liveliness", [True, False], ids=["alive-by-liveliness", "no-lease"])
+def test_a_stalled_controller_alive_by_liveliness_is_awaited_and_its_tick_answered(liveliness: bool) -> None:
+    """A controller in a process of its own stalls 0.5 s on one tick (10x lockstep_timeout), as a loaded
+    machine stalled the stack: when its writers offer a liveliness lease (the stack's do) the simulator
+    knows it is alive and awaits it, and the tick is answered; a writer it cannot tell alive is given
+    lockstep_timeout. (Liveliness is a matter between processes: a writer of the simulator's own process
+    is never reported.)"""
+    command = [sys.executable, "-m", "tests.support.stub_controller", "--stamped", "--stall-at", "20"]
+    command += ["--stall-for", "0.5", *(["--liveliness"] if liveliness else []), "--ros-args", "-r", "__ns:=/iauv"]
+    with harness() as h:
+        simulator = h.simulator(lockstep_timeout=0.05, lockstep_live_timeout=30.0)
+        stub = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            assert wait_for(lambda: simulator.count_publishers("/iauv/gripper/command") > 0, 60.0)
+            if liveliness:
+                assert wait_for(lambda: len(simulator.gate.timing()["live"]) == 3, 30.0), simulator.gate.timing()
+            run_simulator(simulator, 0.5)
+        finally:
+            stub.send_signal(signal.SIGINT)
+            stub.wait(30)
+        unanswered = simulator.gate.timing()["unanswered_ticks"]
+        assert (unanswered == 0) if liveliness else (unanswered >= 1), unanswered
 
 
 def test_the_simulator_waits_for_the_stacks_handshake_and_publishes_its_info() -> None:

@@ -2,7 +2,8 @@
 holding the joints where the first tick found them (a command that depends on the state).
 
 It speaks contract v1 by default (unstamped thrusters/command, stamped JointState efforts: what a
-three-line stub of a third party does) and v2 with `stamped` (thrusters/command_stamped). Run it as a
+three-line stub of a third party does) and v2 with `stamped` (thrusters/command_stamped); with
+`liveliness` its publishers offer the stack's liveliness lease (iauv_common.ros.qos.COMMAND). Run it as a
 script (`python -m tests.support.stub_controller [--arm-effort E] [--stamped]`) or use StubController
 in process. `before_answer` (a callable) runs before each tick's answer: tests use it to send bad
 commands first.
@@ -12,12 +13,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from collections.abc import Callable
 
 import rclpy
 from iauv_common import contract
 from iauv_common.contract import ARM_JOINTS, FINGER_JOINTS
-from iauv_common.ros.qos import RELIABLE
+from iauv_common.ros.qos import COMMAND, RELIABLE
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -36,6 +38,7 @@ class StubController(Node):
         gripper_effort: float = 0.0,
         hold_gain: float = 0.0,
         stamped: bool = False,
+        liveliness: bool = False,
         **node_options: object,
     ) -> None:
         super().__init__("stub_controller", **node_options)
@@ -45,12 +48,13 @@ class StubController(Node):
         self.arm_effort, self.gripper_effort = arm_effort, gripper_effort
         self.stamped = stamped
         self.before_answer: Callable[[], object] | None = None
+        qos = COMMAND if liveliness else RELIABLE
         if stamped:
-            self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, RELIABLE)
+            self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, qos)
         else:
-            self.thrust_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, RELIABLE)
-        self.arm_pub = self.create_publisher(JointState, contract.ARM_COMMAND, RELIABLE)
-        self.gripper_pub = self.create_publisher(JointState, contract.GRIPPER_COMMAND, RELIABLE)
+            self.thrust_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, qos)
+        self.arm_pub = self.create_publisher(JointState, contract.ARM_COMMAND, qos)
+        self.gripper_pub = self.create_publisher(JointState, contract.GRIPPER_COMMAND, qos)
         self.create_subscription(JointState, contract.JOINT_STATES, self.on_tick, RELIABLE)
         self.ticks = 0
 
@@ -82,9 +86,14 @@ def main(argv: list[str]) -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--arm-effort", type=float, default=0.0)
     parser.add_argument("--stamped", action="store_true", help="contract v2: stamped thrust")
+    parser.add_argument("--liveliness", action="store_true", help="publishers offer the stack's liveliness lease")
+    parser.add_argument("--stall-at", type=int, help="before answering this tick (counted from 0) ...")
+    parser.add_argument("--stall-for", type=float, default=0.0, help="... sleep this long [s, wall]")
     arguments, ros_args = parser.parse_known_args(argv)
     rclpy.init(args=ros_args)
-    node = StubController(arm_effort=arguments.arm_effort, stamped=arguments.stamped)
+    node = StubController(arm_effort=arguments.arm_effort, stamped=arguments.stamped, liveliness=arguments.liveliness)
+    if arguments.stall_at is not None:
+        node.before_answer = lambda: time.sleep(arguments.stall_for) if node.ticks == arguments.stall_at else None
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

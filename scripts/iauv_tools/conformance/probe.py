@@ -2,7 +2,9 @@
 publishes (stamp and frame), declares the stack ready on `stack/ready` once it is matched to every
 topic the simulator lists, answers each tick with stamped commands that hold the vehicle and the joints
 (zero thrust, a PD on the joints), and sends one non-finite thrust command at a tick, before that
-tick's valid one, to see it rejected (iauv_tools.conformance.checks judges it all).
+tick's valid one, to see it rejected (iauv_tools.conformance.checks judges it all). Its command
+publishers offer no liveliness lease, as a minimal third-party stack's do: a simulator then awaits a
+tick's answer only its lockstep_timeout, and a broken simulator that loses a tick cannot hold the kit.
 """
 
 from __future__ import annotations

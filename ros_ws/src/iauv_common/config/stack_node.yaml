@@ -21,3 +21,10 @@
     # fingertip force never came, and the gripper waited until the simulator gave up on it after 10 s);
     # 0.5 s is far beyond any sample's transit and below the simulator's lockstep_timeout (1 s).
     sensor_patience: 0.5
+    # Lockstep: a camera frame announced (camera_info) whose perception result has not come this long
+    # after the joint_states of the tick that waits for it is taken as lost on its way to the pose
+    # estimator (an image is best effort: the pose estimator stopped for 2 s never got the one sent
+    # meanwhile, and the lockstep waited for its result until the simulator gave up). A pose estimate
+    # takes a few ms; 2 s is the commands' liveliness lease (iauv_common.ros.qos), the longest stall the
+    # simulator awaits without question.
+    frame_patience: 2.0

@@ -134,6 +134,15 @@ class TickSynchronizer:
         if len(self.done) > 64:  # only recent frames can still be announced late
             self.done = set(sorted(self.done)[-32:])
 
+    def give_up_frames(self) -> list[int]:
+        """The frames announced before the newest tick whose perception result has not come: taken as
+        lost (their images never reached the pose estimator) and waited for no longer. Their stamps
+        [ns]; a result that comes after all is still taken (frame_done)."""
+        t = self.tick if self.tick is not None else -1
+        lost = sorted(s for s in self.announced if s < t)
+        self.announced -= set(lost)
+        return lost
+
     def missing(self) -> list[str]:
         """What the newest tick still waits for (empty when it can be answered)."""
         t = self.tick

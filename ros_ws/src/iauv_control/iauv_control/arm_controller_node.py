@@ -14,7 +14,7 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.robot_model import RobotModel
 from iauv_common.ros.conversions import se3_of, set_pose_from, set_xyz, to_stamp, twist_of
 from iauv_common.ros.parameters import node_config
-from iauv_common.ros.qos import RELIABLE
+from iauv_common.ros.qos import COMMAND, RELIABLE
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.ticked_node import Perception, PhaseState, Tick, TickedNode
 from sensor_msgs.msg import JointState
@@ -40,7 +40,7 @@ class ArmControllerNode(TickedNode):
         self.grasp: GraspGeometry | None = None
         self.track = new_track(self.config.tracking)
         self.last_qdot_ref: np.ndarray | None = None
-        self.command_pub = self.create_publisher(JointState, contract.ARM_COMMAND, RELIABLE)
+        self.command_pub = self.create_publisher(JointState, contract.ARM_COMMAND, COMMAND)
         self.state_pub = self.create_publisher(ArmState, contract.ARM_STATE, RELIABLE)
         self.start_ticking(odometry_topic=c.odometry_topic, phase=True, wait_for_phase=c.wait_for_phase)
 

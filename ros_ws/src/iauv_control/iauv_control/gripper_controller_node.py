@@ -13,7 +13,7 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.robot_model import RobotModel
 from iauv_common.ros.conversions import to_stamp
 from iauv_common.ros.parameters import node_config
-from iauv_common.ros.qos import RELIABLE
+from iauv_common.ros.qos import COMMAND, RELIABLE
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.ticked_node import Tick, TickedNode
 from sensor_msgs.msg import JointState
@@ -38,7 +38,7 @@ class GripperControllerNode(TickedNode):
         self.controllers: list[FingerForceController] = []
         self.reference: GripperReference | None = None
         self.in_contact = [False] * len(FINGERS)
-        self.command_pub = self.create_publisher(JointState, contract.GRIPPER_COMMAND, RELIABLE)
+        self.command_pub = self.create_publisher(JointState, contract.GRIPPER_COMMAND, COMMAND)
         self.state_pub = self.create_publisher(GripperState, contract.GRIPPER_STATE, RELIABLE)
         self.start_ticking(phase=True, wait_for_phase=config.wait_for_phase)
 

@@ -18,7 +18,7 @@ from iauv_common.contract import Phase
 from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.conversions import odometry, quaternion_of, to_stamp, vector_of
 from iauv_common.ros.parameters import node_config
-from iauv_common.ros.qos import RELIABLE
+from iauv_common.ros.qos import COMMAND, RELIABLE
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.ticked_node import Perception, PhaseState, Tick, TickedNode
 from nav_msgs.msg import Odometry
@@ -54,8 +54,8 @@ class VehicleControllerNode(TickedNode):
         self.start: np.ndarray | None = None
         self.track = new_track(c.tracking)
         self.path_offset = PathOffset(c.reference.path_offset(), self.period)
-        self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, RELIABLE)
-        self.thrust_v1_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, RELIABLE)
+        self.thrust_pub = self.create_publisher(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, COMMAND)
+        self.thrust_v1_pub = self.create_publisher(Float64MultiArray, contract.THRUST_COMMAND, COMMAND)
         self.reference_pub = self.create_publisher(Odometry, contract.VEHICLE_REFERENCE, RELIABLE)
         self.start_ticking(odometry_topic=c.odometry_topic, phase=True, wait_for_phase=c.wait_for_phase)
 

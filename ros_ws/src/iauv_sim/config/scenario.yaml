@@ -16,6 +16,10 @@
                                   # pass does one-time work (first messages through each node, first calls
                                   # into its libraries) that took over 1 s on a 2-core machine running two
                                   # missions and a test suite
+    lockstep_live_timeout: 30.0   # [s, wall] ... and this long for a topic whose publisher offers a liveliness
+                                  # lease and is alive (the stack's do, iauv_common.ros.qos.COMMAND): a slow
+                                  # controller (a machine so loaded it stalled the stack for 1 s) is awaited, so
+                                  # that the run stays the run; a dead one loses its liveliness within ~a lease
     command_timeout: 0.5          # [s] a topic silent this long puts its actuators in the safe state: zero
                                   # thrust; arm and fingers holding where they are (docs/interfaces.md)
     # The safe state of an actuator whose controller is silent (command_timeout): thrusters at zero, and the

@@ -15,7 +15,11 @@ Lockstep waits, per tick, for every actuator of `lockstep` that is not silent; a
 leaves a tick unanswered for `wait_timeout` wall seconds becomes silent (later ticks stop waiting for
 it until it answers again). Its first answer is awaited for `first_wait_timeout` instead: the stack's
 first pass through a tick does one-time work (first messages through every node, first calls into
-its libraries) that takes far longer than any later tick on a loaded machine. Both modes: an
+its libraries) that takes far longer than any later tick on a loaded machine. An actuator whose
+publisher is alive by DDS liveliness (`set_live`: a writer that offers a lease and still asserts it) is
+awaited `live_wait_timeout`: it is slow (a loaded machine stalled the stack for 1 s, and the tick
+stepped unanswered made the run differ from the same run on an idle machine), not dead; a dead one
+loses its liveliness within about a lease and is awaited `wait_timeout` from then. Both modes: an
 actuator with no valid command for `command_timeout` of sim time is in its safe state (the caller
 applies it: zero thrust, joints holding).
 """
@@ -52,6 +56,7 @@ class _Actuator:
     last_valid_tick: int | None = None  # sim time [ns] of the newest tick a valid command came for
     silent: bool = False
     started: bool = False  # it answered a tick, or was silenced once: later waits are wait_timeout
+    live_topics: frozenset[str] = frozenset()  # its command topics with a writer alive by liveliness
 
 
 def percentiles(samples: Iterable[float]) -> dict[str, float]:
@@ -69,6 +74,7 @@ class CommandGate:
         lockstep: Iterable[str],
         wait_timeout: float,
         first_wait_timeout: float,
+        live_wait_timeout: float,
         command_timeout_ns: int,
         period_ns: int,
         wall_period: float,
@@ -76,16 +82,19 @@ class CommandGate:
         window: int = 2000,
     ) -> None:
         """Args: the actuators a lockstep tick waits for; the wall seconds a tick waits for one of them,
-        and for its first answer; the sim time [ns] after which a silent actuator is in its safe state;
-        one tick [ns] and its wall duration [s] (realtime: period / realtime_factor); realtime stepping
+        for its first answer, and for one whose publisher is alive; the sim time [ns] after which a
+        silent actuator is in its safe state; one tick [ns] and its wall duration [s] (realtime:
+        period / realtime_factor); realtime stepping
         (late commands are taken when they are the newest); how many recent ticks the timing figures
         cover."""
         self.lockstep = tuple(lockstep)
         if not self.lockstep or any(a not in ACTUATORS for a in self.lockstep):
             raise ValueError(f"lockstep actuators must be some of {ACTUATORS}")
-        if not min(wait_timeout, first_wait_timeout, wall_period) > 0.0 or min(command_timeout_ns, period_ns) <= 0:
+        timeouts = (wait_timeout, first_wait_timeout, live_wait_timeout, wall_period)
+        if not min(timeouts) > 0.0 or min(command_timeout_ns, period_ns) <= 0:
             raise ValueError("timeouts and periods must be positive")
         self.wait_timeout, self.first_wait_timeout = wait_timeout, first_wait_timeout
+        self.live_wait_timeout = live_wait_timeout
         self.command_timeout_ns = command_timeout_ns
         self.period_ns, self.wall_period, self.realtime = period_ns, wall_period, realtime
         self._condition = threading.Condition()
@@ -121,7 +130,8 @@ class CommandGate:
 
     def wait(self) -> list[str]:
         """Lockstep: block until every awaited actuator answered the open tick or its timeout passes
-        (`first_wait_timeout` for one that has never answered nor been silenced, else `wait_timeout`);
+        (`first_wait_timeout` for one that has never answered nor been silenced, else `wait_timeout`;
+        at least `live_wait_timeout` while its publisher is alive, judged again when that changes);
         returns the actuators that did not answer (they become silent). When every actuator is silent
         the tick waits for any of them: a stack that answers nothing does not make the simulator race
         ahead."""
@@ -138,7 +148,9 @@ class CommandGate:
             return missing
 
     def _timeout_of(self, name: str) -> float:
-        return self.wait_timeout if self._actuators[name].started else self.first_wait_timeout
+        a = self._actuators[name]
+        timeout = self.wait_timeout if a.started else self.first_wait_timeout
+        return max(timeout, self.live_wait_timeout) if a.live_topics else timeout
 
     def _missing(self) -> list[str]:
         awaited = [name for name in self.lockstep if not self._actuators[name].silent]
@@ -182,6 +194,14 @@ class CommandGate:
             ]
 
     # -- the executor thread -------------------------------------------------------------------------
+    def set_live(self, actuator: str, topic: str, live: bool) -> None:
+        """Whether a writer of `actuator`'s command `topic` is alive by DDS liveliness (alive_count > 0
+        of a reader that requests a lease); a wait under way takes the change at once."""
+        with self._condition:
+            a = self._actuators[actuator]
+            a.live_topics = a.live_topics | {topic} if live else a.live_topics - {topic}
+            self._condition.notify_all()
+
     def offer(self, actuator: str, stamp: int | None, values: Array, wall: float | None = None) -> Refusal | None:
         """A valid command for `actuator` stamped `stamp` [ns] (None: unstamped v1 thrust) arrived at
         wall time `wall`. Returns None when it answers the open tick, else why it does not (counted; a
@@ -238,4 +258,5 @@ class CommandGate:
                 "jitter": percentiles(abs(i - self.wall_period) for i in self.tick_intervals),
                 "refused": {f"{a} {r.value}": n for (a, r), n in sorted(self.refused.items(), key=lambda x: x[0][0])},
                 "silent": [name for name, a in self._actuators.items() if a.silent],
+                "live": [name for name, a in self._actuators.items() if a.live_topics],
             }

@@ -302,6 +302,11 @@ class Simulator(Schema):
     lockstep_first_timeout: float = field(
         "a lockstep tick waits this long for a topic's first answer (the stack's one-time work)", "s (wall)", gt=0.0
     )
+    lockstep_live_timeout: float = field(
+        "a lockstep tick waits this long for a topic whose publisher is alive by DDS liveliness (slow, not dead)",
+        "s (wall)",
+        gt=0.0,
+    )
     command_timeout: float = field("a topic silent this long puts its actuators in the safe state", "s", gt=0.0)
     safe_state: SafeState
     lockstep_wait_for_peers: bool = field("peers start-up: wait for a publisher on every lockstep topic")

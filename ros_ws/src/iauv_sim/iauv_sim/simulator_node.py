@@ -27,7 +27,7 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.conversions import odometry, stamp_of, to_stamp, transform_of_matrix, transform_stamped
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
-from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER, RELIABLE, SENSOR
+from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER, LIVELINESS_WATCH, RELIABLE, SENSOR
 from iauv_common.ros.spinning import (
     flush_publishers,
     init_node_process,
@@ -36,6 +36,7 @@ from iauv_common.ros.spinning import (
 )
 from iauv_common.validation import ConfigurationError
 from nav_msgs.msg import Odometry
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
@@ -106,6 +107,7 @@ class Simulator(LeanNode):
             [ACTUATOR_OF_TOPIC[t] for t in c.lockstep_commands],
             c.lockstep_timeout,
             c.lockstep_first_timeout,
+            c.lockstep_live_timeout,
             round(c.command_timeout * 1e9),
             self.period_ns,
             c.control_period / c.realtime_factor,
@@ -149,6 +151,8 @@ class Simulator(LeanNode):
         self.create_subscription(ThrusterCommand, contract.THRUST_COMMAND_STAMPED, self.on_thrust_stamped, RELIABLE)
         self.create_subscription(JointState, contract.ARM_COMMAND, self.on_arm, RELIABLE)
         self.create_subscription(JointState, contract.GRIPPER_COMMAND, self.on_gripper, RELIABLE)
+        for topic, actuator in (*ACTUATOR_OF_TOPIC.items(), (contract.THRUST_COMMAND_STAMPED, THRUSTERS)):
+            self.watch_liveliness(topic, actuator)
         self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
         self.create_subscription(Readiness, contract.NODE_READY, self.on_node_ready, LATCHED_PER_PUBLISHER)
         self.description_pub.publish(String(data=self.model.description.urdf))
@@ -228,6 +232,21 @@ class Simulator(LeanNode):
 
     def on_gripper(self, message: JointState) -> None:
         self._on_efforts(contract.GRIPPER_COMMAND, GRIPPER, message, FINGER_JOINTS)
+
+    def watch_liveliness(self, topic: str, actuator: str) -> None:
+        """A reader of `topic` for the liveliness of its writers only (iauv_common.ros.qos.LIVELINESS_WATCH:
+        it matches the writers that offer a lease); the messages it takes, raw, are dropped."""
+        kind = {contract.THRUST_COMMAND: Float64MultiArray, contract.THRUST_COMMAND_STAMPED: ThrusterCommand}
+        self.create_subscription(
+            kind.get(topic, JointState),
+            topic,
+            lambda _: None,
+            LIVELINESS_WATCH,
+            raw=True,
+            event_callbacks=SubscriptionEventCallbacks(
+                liveliness=lambda info: self.gate.set_live(actuator, topic, info.alive_count > 0)
+            ),
+        )
 
     def on_stack_ready(self, message: Readiness) -> None:
         self.stack_ready = message
@@ -367,6 +386,7 @@ class Simulator(LeanNode):
             "unanswered_ticks": str(timing["unanswered_ticks"]),
             "ticks_answered_in_time": str(timing["ticks_answered_in_time"]),
             "silent": ", ".join(timing["silent"]),
+            "live": ", ".join(timing["live"]),
             "safe_state": ", ".join(self.gate.in_safe_state(self.tick * self.period_ns)),
         }
         for name in ("latency", "age", "jitter"):

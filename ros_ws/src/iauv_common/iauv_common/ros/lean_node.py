@@ -69,5 +69,7 @@ def deeper(qos: object) -> object:
             reliability=qos.reliability,
             durability=qos.durability,
             history=qos.history,
+            liveliness=qos.liveliness,
+            liveliness_lease_duration=qos.liveliness_lease_duration,
         )
     return qos

@@ -6,11 +6,25 @@ publishes it reliable (a reliable publisher serves best-effort readers as well) 
 best effort, so that a simulator publishing it best effort is still understood. Commands and the
 stack's own topics are reliable; latched data (robot_description, the a-priori grasp plan, the
 simulator's info, readiness) is transient local.
+
+The stack's command publishers also offer AUTOMATIC liveliness with a lease (COMMAND): DDS then tells
+a reader within about a lease that a writer's process died (it stops asserting its liveliness), while a
+writer that is only slow stays alive. A lockstep simulator awaits a live controller longer than one it
+cannot tell is alive (docs/interfaces.md, "Stepping"). A lease offered is compatible with a reader that
+requests none, so every reader of contract v1 still matches.
 """
 
 from __future__ import annotations
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.duration import Duration
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
 
 SENSOR = qos_profile_sensor_data
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
@@ -24,4 +38,24 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability
 # the reader's history must hold a sample of every publisher.
 LATCHED_PER_PUBLISHER = QoSProfile(
     depth=64, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
+# [s, wall] offered by the stack's command publishers: twice the longest stall of a whole stack seen on a
+# loaded 2-core machine (1 s), so that a slow stack stays alive; a dead one is known within about a lease.
+COMMAND_LIVELINESS_LEASE = 2.0
+COMMAND = QoSProfile(
+    depth=10,
+    reliability=ReliabilityPolicy.RELIABLE,
+    history=HistoryPolicy.KEEP_LAST,
+    liveliness=LivelinessPolicy.AUTOMATIC,
+    liveliness_lease_duration=Duration(seconds=COMMAND_LIVELINESS_LEASE),
+)
+# A reader that only watches the liveliness of a topic's writers: a requested lease matches the writers
+# that offer one at most as long (a writer offering none is not matched, and so never taken for dead).
+# Fast DDS judges a writer by the reader's requested lease (requested 10 s against an offered 1 s, a
+# killed writer was reported after 9 s), hence the same lease.
+LIVELINESS_WATCH = QoSProfile(
+    depth=1,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    liveliness=COMMAND.liveliness,
+    liveliness_lease_duration=COMMAND.liveliness_lease_duration,
 )

@@ -34,6 +34,12 @@ class StackNodeConfig(Schema):
     sensor_patience: float = field(
         "lockstep: answer without a tick's sensor sample this long after its joint_states", "s (wall)", gt=0.0
     )
+    frame_patience: float = field(
+        "lockstep: take an announced camera frame without a perception result this long after the joint_states "
+        "of the tick that waits for it as lost",
+        "s (wall)",
+        gt=0.0,
+    )
 
 
 class StackNode(LeanNode):

@@ -7,7 +7,9 @@ join of a camera frame's perception status and pose, and the fingertip force sen
 says which of them it uses, and implements answer(tick).
 
 In lockstep a tick is answered once every required input is in; only a sensor sample lost on its way
-(sensor data is best effort) is given up on, `sensor_patience` after the tick's joint_states. In
+(sensor data is best effort) is given up on, `sensor_patience` after the tick's joint_states, and the
+perception of a camera frame whose image was lost on its way to the pose estimator, `frame_patience`
+after it. In
 realtime (docs/interfaces.md, "Stepping") a tick whose inputs are not all in `answer_deadline` after
 its joint_states is answered then, with the newest inputs at or before it (`Tick.complete` is False): a
 controller of a free-running simulator answers the newest state with what it has. Sensor inputs are
@@ -104,6 +106,7 @@ class TickedNode(StackNode):
         self.answered_ticks = 0
         self.late_answers = 0  # realtime: answered at the deadline with older inputs
         self.sensor_gaps = 0  # lockstep: answered without a sensor sample that never came (sensor_patience)
+        self.frame_gaps = 0  # lockstep: announced frames whose perception never came (frame_patience)
         self.skipped_ticks = 0  # a newer tick came before this one could be answered
         self._sensor_notes: dict[str, list[int]] = {}  # the latest stamps of each sensor (a restart keeps some)
         # The executor handles the messages of one wait in the order of the subscriptions: latched data
@@ -128,6 +131,10 @@ class TickedNode(StackNode):
             self.stack_config.sensor_patience, self._on_patience, clock=Clock(clock_type=ClockType.STEADY_TIME)
         )
         self._patience.cancel()
+        self._frame_patience = self.create_timer(
+            self.stack_config.frame_patience, self._on_frame_patience, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
+        self._frame_patience.cancel()
 
     def start_ticking(
         self,
@@ -276,8 +283,11 @@ class TickedNode(StackNode):
         if not self._try_answer():
             if self.stepping == "realtime":
                 self._deadline.reset()
-            elif self.sync.tick_period:  # only sensor samples are ever given up on in lockstep
-                self._patience.reset()
+            else:  # only sensor samples and lost frames are ever given up on in lockstep
+                if self.sync.tick_period:
+                    self._patience.reset()
+                if self.sync.frames:
+                    self._frame_patience.reset()
 
     def _on_deadline(self) -> None:
         self._deadline.cancel()
@@ -304,12 +314,29 @@ class TickedNode(StackNode):
         )
         self._answer(tick, complete=True)
 
+    def _on_frame_patience(self) -> None:
+        """Lockstep, frame_patience after a tick's joint_states: the frames announced before it whose
+        perception has not come never will (their images were lost on the way to the pose estimator)."""
+        self._frame_patience.cancel()
+        if self.sync.pending() is None or not self.can_answer():
+            return
+        lost = self.sync.give_up_frames()
+        if lost:
+            self.frame_gaps += len(lost)
+            self.get_logger().warning(
+                f"tick at {self.sync.tick * 1e-9:.2f} s: no perception of the frame at "
+                f"{', '.join(f'{s * 1e-9:.2f}' for s in lost)} s within {self.stack_config.frame_patience} s; "
+                "its image is taken as lost"
+            )
+            self._try_answer()
+
     def _try_answer(self) -> bool:
         tick = self.sync.ready()
         if tick is None or not self.can_answer():
             return False
         self._deadline.cancel()
         self._patience.cancel()
+        self._frame_patience.cancel()
         self._answer(tick, complete=True)
         return True
 
@@ -377,6 +404,7 @@ class TickedNode(StackNode):
                 self.sync.note(name, stamp)
         self._deadline.cancel()
         self._patience.cancel()
+        self._frame_patience.cancel()
 
 
 def stamp_of_time(stamp: object) -> float:
