@@ -243,8 +243,10 @@ class Simulator(LeanNode):
             lambda _: None,
             LIVELINESS_WATCH,
             raw=True,
+            # no word on a writer that offers no lease: the command subscription above takes its commands
             event_callbacks=SubscriptionEventCallbacks(
-                liveliness=lambda info: self.gate.set_live(actuator, topic, info.alive_count > 0)
+                liveliness=lambda info: self.gate.set_live(actuator, topic, info.alive_count > 0),
+                use_default_callbacks=False,
             ),
         )
 
