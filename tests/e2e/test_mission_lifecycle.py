@@ -133,12 +133,11 @@ def stop(simulator: subprocess.Popen) -> None:
         simulator.wait(10)
 
 
-def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
-    """The mission told its simulator is external: the start-up handshake decides the first tick."""
-    out = tmp_path / "out"
-    simulator = start_external_simulator(tmp_path)
+def external_mission(tmp_path: Path, out: Path, contract_v1: bool = False) -> subprocess.CompletedProcess:
+    """`scripts/iauv mission --external-sim` (ideal sensors) against start_external_simulator's simulator."""
+    simulator = start_external_simulator(tmp_path, contract_v1)
     try:
-        result = subprocess.run(
+        return subprocess.run(
             [IAUV, "mission", "--external-sim", "--sensors", "ideal", "--out", str(out), "--quiet"],
             capture_output=True,
             text=True,
@@ -147,6 +146,12 @@ def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
     finally:
         stop(simulator)
         kill_leftovers(out)
+
+
+def test_the_stack_drives_an_external_simulator(tmp_path: Path) -> None:
+    """The mission told its simulator is external: the start-up handshake decides the first tick."""
+    out = tmp_path / "out"
+    result = external_mission(tmp_path, out)
     metrics = json.loads((out / "metrics.json").read_text())
     assert result.returncode == 0, result.stderr[-3000:]
     assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]
@@ -158,17 +163,7 @@ def test_a_simulator_of_contract_v1_is_taken_for_one_and_the_mission_completes(t
     version 1; every node says so once and the stack works with it (unstamped thrust). Before, the
     recorder waited for simulator/info for ever, the stack never became ready and the mission stayed IDLE."""
     out = tmp_path / "out"
-    simulator = start_external_simulator(tmp_path, contract_v1=True)
-    try:
-        result = subprocess.run(
-            [IAUV, "mission", "--external-sim", "--sensors", "ideal", "--out", str(out), "--quiet"],
-            capture_output=True,
-            text=True,
-            timeout=900,
-        )
-    finally:
-        stop(simulator)
-        kill_leftovers(out)
+    result = external_mission(tmp_path, out, contract_v1=True)
     assert result.returncode == 0, result.stderr[-3000:]
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["final_phase"] == "COMPLETED" and metrics["grasp"]["held_at_end"]

@@ -12,9 +12,7 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-import rclpy
 from iauv_common.contract import IMU_FRAME
-from rclpy.executors import ExternalShutdownException
 
 import iauv_sim.simulator_node as simulator_node
 from iauv_sim.commands import Verdict
@@ -49,29 +47,22 @@ class SkipsATick:
         return getattr(self.publisher, name)
 
 
-def main(argv: list[str]) -> int:
-    variant, args = argv[0], argv[1:]
-    if variant == "nan_accepted":
-        simulator_node.validate_thrust = lambda data, count: Verdict(np.asarray(data, dtype=float), None)
-    rclpy.init(args=args)
+def broken(variant: str) -> simulator_node.Simulator:
     node = simulator_node.Simulator()
     if variant == "wrong_frame":
         assert IMU_FRAME != "imu"
         node.imu_pub = Relabelled(node.imu_pub, "imu")
     elif variant == "missing_tick":
         node.joint_pub = SkipsATick(node.joint_pub, 20)
-    executor, thread = simulator_node.spin_in_background(node)
-    try:
-        node.run()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown()
-        thread.join(timeout=5.0)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return node
+
+
+def main(argv: list[str]) -> None:
+    variant, args = argv[0], argv[1:]
+    if variant == "nan_accepted":
+        simulator_node.validate_thrust = lambda data, count: Verdict(np.asarray(data, dtype=float), None)
+    simulator_node.main(args, lambda: broken(variant))
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    main(sys.argv[1:])

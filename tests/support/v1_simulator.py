@@ -10,9 +10,7 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-import rclpy
 from iauv_common import contract
-from rclpy.executors import ExternalShutdownException
 
 import iauv_sim.simulator_node as simulator_node
 
@@ -39,21 +37,5 @@ class V1Simulator(simulator_node.Simulator):
         return super().create_subscription(message_type, topic, *args, **kwargs)
 
 
-def main(args: list[str]) -> int:
-    rclpy.init(args=args)
-    node = V1Simulator()
-    executor, thread = simulator_node.spin_in_background(node)
-    try:
-        node.run()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown()
-        thread.join(timeout=5.0)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    simulator_node.main(sys.argv[1:], V1Simulator)

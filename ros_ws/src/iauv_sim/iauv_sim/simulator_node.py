@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Callable
 
 import numpy as np
 import rclpy
@@ -566,12 +567,13 @@ class Simulator(LeanNode):
             self.tick += 1
 
 
-def main(args: list[str] | None = None) -> None:
+def main(args: list[str] | None = None, make: Callable[[], Simulator] = Simulator) -> None:
+    """The simulator's process; `make` builds its node (a test's variant of the simulator)."""
     init_node_process(args)
     node: Simulator | None = None
     spinner = None
     try:
-        node = Simulator()
+        node = make()
         spinner = spin_in_background(node)
         node.run()
     except (KeyboardInterrupt, ExternalShutdownException):
