@@ -3,7 +3,11 @@ configuration record bit-identical stack outputs and ground truth, message by me
 CPU-heavy job runs beside the second one and its whole stack is stopped for 1.5 s (SIGSTOP, then SIGCONT),
 as a machine loaded by two campaign missions and a test suite once stalled it for 1 s: its command writers
 stay alive by DDS liveliness, so the simulator awaits them (docs/interfaces.md, "Stepping"); before, the
-tick was stepped unanswered after lockstep_timeout and the run differed. The missions are cut short
+tick was stepped unanswered after lockstep_timeout and the run differed. The stopped stack must also
+keep what was sent to it meanwhile: with Fast DDS's default shared-memory health check (1 s) its port was
+taken for dead and a tick's messages were dropped, so that nothing answered it (in one fresh-clone run
+and two of five runs beside three more CPU burners; config/fastdds.xml gives 10 s,
+tests/workspace/test_fastdds_profile.py). The missions are cut short
 (TRACKING may last 1.5 s: the abort comes at about 6 s of sim time, after the camera, the pose estimator
 and the object track have been in the loop for 2 s).
 
@@ -109,6 +113,10 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
         for burner in burners:
             burner.terminate()
             burner.join()
+    # The stalled stack was awaited, and every tick reached it: checked first, since a tick stepped
+    # unanswered is what makes the runs differ.
+    timing = json.loads((tmp_path / "second" / "mission.json").read_text())["timing"]
+    assert timing["unanswered_ticks"] == 0, timing
     (first, first_stamped), (second, second_stamped) = (
         recorded(tmp_path / "first" / "bag"),
         recorded(tmp_path / "second" / "bag"),
@@ -129,8 +137,6 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
         json.loads((tmp_path / name / "mission.json").read_text())["transitions"] for name in ("first", "second")
     ]
     assert endings[0] == endings[1]
-    timing = json.loads((tmp_path / "second" / "mission.json").read_text())["timing"]
-    assert timing["unanswered_ticks"] == 0, timing  # the stalled stack was awaited
     end_ticks = round(endings[0][-1]["time"] / TICK)
     assert min(len(first["/iauv/joint_states"]), len(second["/iauv/joint_states"])) > end_ticks
     for topic in sorted(first):

@@ -246,10 +246,19 @@ class Simulator(LeanNode):
             raw=True,
             # no word on a writer that offers no lease: the command subscription above takes its commands
             event_callbacks=SubscriptionEventCallbacks(
-                liveliness=lambda info: self.gate.set_live(actuator, topic, info.alive_count > 0),
+                liveliness=lambda info: self.on_liveliness(actuator, topic, info.alive_count > 0),
                 use_default_callbacks=False,
             ),
         )
+
+    def on_liveliness(self, actuator: str, topic: str, live: bool) -> None:
+        """A writer of `topic` became alive, or the last one lost its liveliness (a process that died or
+        stalled longer than a lease): logged, since it changes how long a lockstep tick waits."""
+        self.gate.set_live(actuator, topic, live)
+        if live:
+            self.get_logger().info(f"the command writer of {topic} is alive by liveliness")
+        else:
+            self.get_logger().warning(f"no command writer of {topic} is alive by liveliness any more")
 
     def on_stack_ready(self, message: Readiness) -> None:
         self.stack_ready = message
