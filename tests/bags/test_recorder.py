@@ -15,9 +15,12 @@ import pytest
 import yaml
 from iauv_common.message_definitions import stack_typestore
 from mcap.reader import make_reader
+from rclpy.duration import Duration
+from rclpy.qos import LivelinessPolicy
 from rosbags.highlevel import AnyReader
 
 from iauv_tools.bags.read import iter_messages, summarise
+from iauv_tools.bags.replay import recorded_qos
 from iauv_tools.environment import REPO
 from tests.support.bag_source import TICK, TOPICS, tick_of
 
@@ -93,6 +96,13 @@ def test_the_bag_is_rosbag2_version_9_mcap_with_our_schemas(long_recording: tupl
     }
     assert qos["/src/camera/image_raw"]["reliability"] == "best_effort"
     assert qos["/src/robot_description"]["durability"] == "transient_local"
+    # durations as offered: the lease of a publisher that offers one, the rmw's infinite otherwise
+    assert qos["/src/mission/phase"]["liveliness"] == "automatic"
+    assert qos["/src/mission/phase"]["liveliness_lease_duration"] == {"sec": 2, "nsec": 0}
+    assert qos["/src/imu/data"]["deadline"] == {"sec": 9223372036, "nsec": 854775807}
+    leased = recorded_qos(yaml.safe_dump([qos["/src/mission/phase"]]))
+    assert leased.liveliness == LivelinessPolicy.AUTOMATIC and leased.liveliness_lease_duration == Duration(seconds=2)
+    assert recorded_qos(yaml.safe_dump([qos["/src/imu/data"]])).liveliness_lease_duration == Duration()
     with (bag / info["relative_file_paths"][0]).open("rb") as stream:
         schemas = {s.name: s for s in make_reader(stream).get_summary().schemas.values()}
     phase = schemas["iauv_msgs/msg/MissionPhase"]

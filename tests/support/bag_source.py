@@ -23,8 +23,9 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
+from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image, Imu, JointState
@@ -36,11 +37,18 @@ TICK = 0.01  # [s] sim time between ticks: the 100 Hz topics publish every tick,
 WIDTH, HEIGHT = 640, 480
 RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# as the stack's command publishers offer (iauv_common.ros.qos.COMMAND): a lease the bag must keep
+LEASED = QoSProfile(
+    depth=100,
+    reliability=ReliabilityPolicy.RELIABLE,
+    liveliness=LivelinessPolicy.AUTOMATIC,
+    liveliness_lease_duration=Duration(seconds=2),
+)
 TOPICS = {  # topic: (type, QoS, period in ticks)
     "/src/camera/image_raw": (Image, qos_profile_sensor_data, 10),
     "/src/imu/data": (Imu, qos_profile_sensor_data, 1),
     "/src/joint_states": (JointState, RELIABLE, 1),
-    "/src/mission/phase": (MissionPhase, RELIABLE, 10),
+    "/src/mission/phase": (MissionPhase, LEASED, 10),
 }
 
 

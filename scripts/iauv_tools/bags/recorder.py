@@ -34,6 +34,7 @@ from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER
 from iauv_common.ros.spinning import spin_until_signalled
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from iauv_msgs.msg import Readiness, SimulatorInfo
@@ -54,22 +55,28 @@ def offered_qos(node: LeanNode, topic: str) -> tuple[QoSProfile, list[QosDict]]:
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
     )
-    zero = {"sec": 0, "nsec": 0}
     offered = [
         {
             "history": p.qos_profile.history.name.lower(),
             "depth": int(p.qos_profile.depth),
             "reliability": p.qos_profile.reliability.name.lower(),
             "durability": p.qos_profile.durability.name.lower(),
-            "deadline": zero,
-            "lifespan": zero,
+            "deadline": qos_duration(p.qos_profile.deadline),
+            "lifespan": qos_duration(p.qos_profile.lifespan),
             "liveliness": p.qos_profile.liveliness.name.lower(),
-            "liveliness_lease_duration": zero,
+            "liveliness_lease_duration": qos_duration(p.qos_profile.liveliness_lease_duration),
             "avoid_ros_namespace_conventions": False,
         }
         for p in publishers
     ]
     return profile, offered
+
+
+def qos_duration(duration: Duration) -> dict[str, int]:
+    """A duration the graph reports for a publisher, as rosbag2 v9 writes it (an infinite one, as the
+    rmw gives it, is 9223372036 s 854775807 ns)."""
+    sec, nsec = divmod(duration.nanoseconds, 10**9)
+    return {"sec": sec, "nsec": nsec}
 
 
 def message_class(msgtype: str) -> type:

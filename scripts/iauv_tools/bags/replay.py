@@ -25,8 +25,9 @@ import rclpy
 from builtin_interfaces.msg import Time
 from iauv_common import contract
 from iauv_common.ros.lean_node import LeanNode
+from rclpy.duration import Duration
 from rclpy.publisher import Publisher
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
@@ -45,8 +46,14 @@ def parse_remaps(remaps: list[str]) -> dict[str, str]:
     return table
 
 
+# [s] a recorded duration this long or longer is infinite (rosbag2 of Humble writes 2147483647 s 4294967295 ns,
+# of Jazzy the rmw's 9223372036 s 854775807 ns)
+INFINITE_SEC = 2**31 - 1
+
+
 def recorded_qos(offered: str) -> QoSProfile:
-    """The first offered profile of the recording; reliable, volatile, depth 10 if none was recorded."""
+    """The first offered profile of the recording (reliability, durability, depth, liveliness and its
+    lease); reliable, volatile, depth 10 if none was recorded."""
     profiles = parse_offered_qos(offered)
     if not profiles:
         return QoSProfile(depth=10)
@@ -62,7 +69,14 @@ def recorded_qos(offered: str) -> QoSProfile:
         else DurabilityPolicy.VOLATILE
     )
     depth = max(1, int(first.get("depth") or 10))
-    return QoSProfile(depth=depth, reliability=reliability, durability=durability)
+    profile = QoSProfile(depth=depth, reliability=reliability, durability=durability)
+    lease = first.get("liveliness_lease_duration")
+    sec, nsec = (int(lease.get("sec", 0)), int(lease.get("nsec", 0))) if isinstance(lease, dict) else (0, 0)
+    if sec * 10**9 + nsec > 0 and sec < INFINITE_SEC:  # a lease was offered
+        profile.liveliness_lease_duration = Duration(seconds=sec, nanoseconds=nsec)
+        manual = str(first.get("liveliness")).lower() in ("manual_by_topic", "3")
+        profile.liveliness = LivelinessPolicy.MANUAL_BY_TOPIC if manual else LivelinessPolicy.AUTOMATIC
+    return profile
 
 
 def message_class(msgtype: str) -> type | None:
