@@ -29,7 +29,8 @@ RUN = {"run_id": "abc", "index": 3, "variables": {"seed": 2, "speed": 0.25, "cur
 def mission_folder(root: Path, phase: str, transitions: list[str]) -> Path:
     folder = run_directory(root, RUN)
     (folder / "mission").mkdir(parents=True)
-    timing = {"unanswered_ticks": 0, "command_latency_ms": {"p99": 12.5}, "real_time_factor": 0.5}
+    timing = {"unanswered_ticks": 0, "command_latency_ms": {"p99": 12.5}, "real_time_factor": 0.03}
+    timing["real_time_factor_over_run"] = 0.5  # the simulator's is its last diagnostics window
     outcome = {"phase": phase, "reason": "why", "sim_time": 20.0, "timing": timing}
     outcome["transitions"] = [{"time": float(i), "phase": p, "reason": ""} for i, p in enumerate(transitions)]
     (folder / "mission" / "mission.json").write_text(json.dumps(outcome))
@@ -52,6 +53,7 @@ def test_a_runs_row_carries_its_variables_outcome_and_figures(tmp_path: Path) ->
     assert (row["lift_at_end"], row["max_x_error"], row["max_finger_force"]) == (0.15, 0.004, 15.5)
     assert (row["pose_error_median"], row["pose_error_p95"], row["pose_angle_error_median"]) == (0.006, 0.03, 0.02)
     assert (row["command_latency_p99_ms"], row["wall_time"], row["folder"]) == (12.5, 42.0, "runs/0003-abc")
+    assert row["real_time_factor"] == 0.5
 
 
 def test_a_run_without_a_result_file_is_an_error_and_a_timeout_says_so(tmp_path: Path) -> None:

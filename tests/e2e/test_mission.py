@@ -66,6 +66,7 @@ def test_every_tick_is_answered_and_no_command_is_refused(mission: dict[str, Any
     timing = json.loads((mission["out"] / "mission.json").read_text())["timing"]
     assert timing["ticks"] >= 2000 and timing["unanswered_ticks"] == 0
     assert timing["refused"] == {} and timing["rejected"] == {} and timing["safe_state"] == []
+    assert timing["real_time_factor_over_run"] > 0  # finite: the run's sim time over its wall time
     assert mission["metrics"]["timing"] == timing
     assert not mission["metrics"]["warnings"]
 

@@ -26,9 +26,10 @@ from tests.e2e.test_mission_lifecycle import kill_leftovers, processes_naming, s
 from tests.support.missions import IAUV
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
-CONFIG = """
+FACTOR = 0.25  # realtime_factor
+CONFIG = f"""
 parameters:
-  simulator: {realtime_factor: 0.25}
+  simulator: {{realtime_factor: {FACTOR}}}
 """
 
 
@@ -49,7 +50,7 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
     logs = {name: (out / "logs" / f"{name}.log").read_text() for name in ("simulator", "stack")}
     assert "a contract v1 stack" not in logs["simulator"]
     assert "a contract v1 simulator" not in logs["stack"]
-    print(f"realtime 0.25: {outcome['phase']} ({outcome['reason']}), timing {outcome['timing']}")
+    print(f"realtime {FACTOR}: {outcome['phase']} ({outcome['reason']}), timing {outcome['timing']}")
     timing = outcome["timing"]
     # at least the second every abort guard waits (on a machine running two other missions it aborted
     # after 701 ticks, 477 of them unanswered: how long it lasts is the machine's business)
@@ -58,9 +59,12 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
     assert 0 <= timing["ticks_answered_in_time"] <= timing["ticks"]
     for name in ("command_latency_ms", "command_age_ms", "tick_jitter_ms"):
         assert all(math.isfinite(timing[name][p]) for p in ("p50", "p99", "max")), (name, timing[name])
+    # sim time never runs ahead of the wall clock times realtime_factor (behind it on a loaded machine)
+    assert 0 < timing["real_time_factor_over_run"] <= 1.1 * FACTOR, timing
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["timing"] == timing
     assert f"ticks {timing['ticks']}: {timing['unanswered_ticks']} unanswered" in result.stderr + result.stdout
+    assert "over the run" in result.stderr + result.stdout
     store = stack_typestore()
     with AnyReader([out / "bag"], default_typestore=store) as reader:
         thrust = [c for c in reader.connections if c.topic == "/iauv/thrusters/command_stamped"]
@@ -69,12 +73,12 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
     assert all(math.isfinite(v) for m in commands for v in m.thrust)
 
 
-FAULTS = """
-mission: {wall_timeout: 150.0}
+FAULTS = f"""
+mission: {{wall_timeout: 150.0}}
 parameters:
   simulator:
-    realtime_factor: 0.25
-    sensors: {camera: {outage_start: 4.5, outage_duration: 2.0}}
+    realtime_factor: {FACTOR}
+    sensors: {{camera: {{outage_start: 4.5, outage_duration: 2.0}}}}
 """
 OUTAGE = (4.5e9, 6.5e9)  # [ns] of sim time
 

@@ -223,7 +223,7 @@ def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bo
         "pose_angle_error_median": _get(metrics, "perception", "angle_error_median"),
         "unanswered_ticks": _get(outcome, "timing", "unanswered_ticks"),
         "command_latency_p99_ms": _get(outcome, "timing", "command_latency_ms", "p99"),
-        "real_time_factor": _get(outcome, "timing", "real_time_factor"),
+        "real_time_factor": _get(outcome, "timing", "real_time_factor_over_run"),
         "sim_time": outcome.get("sim_time"),
         "wall_time": wall,
         "host": socket.gethostname(),

@@ -123,6 +123,9 @@ class MissionMonitor(LeanNode):
         self.diagnostics_count = 0
         self.stack_ready: Readiness | None = None
         self.restarts = 0
+        # (wall [s, monotonic], sim [s]) at the first and the latest phase message of the session
+        self.session_start: tuple[float, float] | None = None
+        self.latest: tuple[float, float] | None = None
         self.abort_pub = self.create_publisher(String, contract.MISSION_ABORT, RELIABLE)
         self.create_subscription(
             MissionPhase,
@@ -139,6 +142,10 @@ class MissionMonitor(LeanNode):
             if self.phase is not None and stamp + 0.5 < self.sim_time:
                 self.restarts += 1
                 self.history.append({"time": stamp, "phase": "RESTART", "reason": "the simulator restarted"})
+                self.session_start = None
+            self.latest = (time.monotonic(), stamp)
+            if self.session_start is None:
+                self.session_start = self.latest
             changed = self.phase is None or (message.phase, message.transitions) != (
                 self.phase.phase,
                 self.phase.transitions,
@@ -163,6 +170,14 @@ class MissionMonitor(LeanNode):
         if self.phase is None:
             return 0.0
         return self.phase.header.stamp.sec + self.phase.header.stamp.nanosec * 1e-9
+
+    def real_time_factor_over_run(self) -> float:
+        """Sim seconds per wall second from the session's first phase message to its latest (the
+        simulator's `real_time_factor` is the last diagnostics window's); nan before two of them."""
+        with self.lock:
+            if self.session_start is None or self.latest is None or self.latest[0] <= self.session_start[0]:
+                return float("nan")
+            return (self.latest[1] - self.session_start[1]) / (self.latest[0] - self.session_start[0])
 
     def abort(self, reason: str) -> None:
         self.abort_pub.publish(String(data=reason))
@@ -366,7 +381,7 @@ def run(arguments: Any, console: Console) -> int:
         "restarts": monitor.restarts,
         "sim_time": monitor.sim_time,
         "wall_time": time.monotonic() - started,
-        "timing": timing_of(monitor.diagnostics),
+        "timing": timing_of(monitor.diagnostics) | {"real_time_factor_over_run": monitor.real_time_factor_over_run()},
     }
     try:
         write_json_atomically(out / "mission.json", outcome)

@@ -285,4 +285,4 @@ def timing_line(t: dict[str, Any]) -> str:
         f"ticks {t['ticks']}: {t['unanswered_ticks']} unanswered, {t['ticks_answered_in_time']} answered within a "
         f"period, {refused} commands refused or rejected; command latency p50 {latency['p50']:.1f} ms, p99 "
         f"{latency['p99']:.1f} ms, max {latency['max']:.1f} ms; command age p99 {age['p99']:.0f} ms"
-    )
+    ) + (f"; sim/wall {t['real_time_factor_over_run']:.2f} over the run" if "real_time_factor_over_run" in t else "")
