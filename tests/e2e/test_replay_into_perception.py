@@ -1,5 +1,7 @@
 """Replaying a mission bag's camera topics (with /clock from the bag) into a fresh pose-estimation node
-reproduces the estimates the mission recorded, frame by frame (matched by image stamp)."""
+reproduces the estimates the mission recorded, frame by frame (matched by image stamp). The replay starts
+once the pose estimator has subscribed to both topics: after a fixed 2 s the first 1.4-2.3 s of frames
+were lost on a loaded machine, whose discovery took longer."""
 
 from __future__ import annotations
 
@@ -70,8 +72,9 @@ def test_replayed_camera_images_give_the_recorded_pose_estimates(missions: Missi
                 "--clock",
                 "--rate",
                 "1",
+                "--wait-for-subscribers",  # the pose estimator's: discovery on a loaded machine took over 2 s
                 "--delay",
-                "2",
+                "1",
                 "--topics",
                 "/iauv/camera/image_raw",
                 "/iauv/camera/camera_info",
