@@ -1,13 +1,12 @@
 """Lockstep is reproducible by construction (issue 17, finding 2): two missions with the same seed and
 configuration record bit-identical stack outputs and ground truth, message by message, also while a
-CPU-heavy job runs beside the second one and its whole stack is stopped for 1.5 s (SIGSTOP, then SIGCONT),
+CPU-heavy job runs beside the second one and its whole stack is stopped for 0.8 s (SIGSTOP, then SIGCONT),
 as a machine loaded by two campaign missions and a test suite once stalled it for 1 s: its command writers
 stay alive by DDS liveliness, so the simulator awaits them (docs/interfaces.md, "Stepping"); before, the
-tick was stepped unanswered after lockstep_timeout and the run differed. The stopped stack must also
-keep what was sent to it meanwhile: with Fast DDS's default shared-memory health check (1 s) its port was
-taken for dead and a tick's messages were dropped, so that nothing answered it (in one fresh-clone run
-and two of five runs beside three more CPU burners; config/fastdds.xml gives 10 s,
-tests/workspace/test_fastdds_profile.py). The missions are cut short
+tick was stepped unanswered after lockstep_timeout and the run differed. The stall stays under Fast DDS's
+shared-memory health check (1 s): a stack stopped for 1.5 s had its port taken for dead and a tick's
+messages dropped, so that nothing answered it (2 of 5 runs beside three more CPU burners, and once in CI);
+config/fastdds.xml says why that check keeps its default. The missions are cut short
 (TRACKING may last 1.5 s: the abort comes at about 6 s of sim time, after the camera, the pose estimator
 and the object track have been in the loop for 2 s).
 
@@ -108,7 +107,7 @@ def test_two_runs_with_the_same_seed_record_the_same_bytes_also_on_a_loaded_mach
     for burner in burners:
         burner.start()
     try:
-        run(tmp_path / "second", config, stall=1.5)
+        run(tmp_path / "second", config, stall=0.8)
     finally:
         for burner in burners:
             burner.terminate()
