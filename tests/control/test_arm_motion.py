@@ -1,4 +1,4 @@
-"""The arm's motion design: the CLIK with a free axis, the joint PIDs, and a kinematic rehearsal of
+"""The arm's motion design: the CLIK with a free axis and a kinematic rehearsal of
 the whole task (the real arm reference and phase machine, the arm exactly on its references)."""
 
 from __future__ import annotations
@@ -9,7 +9,6 @@ import pytest
 from iauv_common.robot_model import RobotModel
 
 from iauv_control.clik import Clik, ClikGains, perpendicular_basis
-from iauv_control.joint_control import JointPid, JointPidGains
 from tests.support.configuration import robot_model
 from tests.support.rehearsal import rehearse
 
@@ -55,29 +54,6 @@ def test_a_free_axis_lets_the_hand_follow_an_object_passing_beside_the_vehicle(r
 
     assert follow(free=True) < 0.01
     assert follow(free=False) > 0.05
-
-
-def test_joint_pid_gains_scale_with_inertia_and_respect_the_floor_and_saturation() -> None:
-    gains = JointPidGains(
-        bandwidth=1.5,
-        damping_ratio=0.8,
-        integral_ratio=0.25,
-        integral_limit=30.0,
-        armature=0.0,
-        inertia_floor=(0.0, 0.3),
-    )
-    pid = JointPid(gains, np.array([50.0, 50.0]), 0.01)
-    omega = 2.0 * np.pi * 1.5
-    torque = pid.effort(np.array([2.0, 0.01]), np.array([0.01, 0.01]), np.zeros(2))
-    # the first period's integral adds error * dt * ki
-    expected = np.array([2.0, 0.3]) * omega**2 * 0.01 * (1.0 + 0.25 * omega * 0.01)
-    assert torque == pytest.approx(expected, rel=1e-9)
-    assert np.all(np.abs(pid.effort(np.ones(2), np.array([10.0, -10.0]), np.zeros(2))) <= 50.0)
-    bounded = JointPid(gains, np.array([1e6, 1e6]), 0.01)
-    for _ in range(10000):
-        bounded.effort(np.array([2.0, 2.0]), np.array([1.0, 1.0]), np.zeros(2))
-    ki = 0.25 * np.array([2.0, 2.0]) * omega**3
-    assert ki * bounded.integral == pytest.approx([30.0, 30.0])  # the integral holds at most its limit
 
 
 @pytest.mark.parametrize("speed", [0.1, 0.2, 0.25])

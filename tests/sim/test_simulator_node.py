@@ -1,5 +1,6 @@
 """iauv_sim.simulator_node against the contract: rates, noise, frames, the start-up, lockstep, determinism,
-silent controllers and their safe state, stamped commands, bad commands, sensor stamps off the tick."""
+silent controllers and their safe state, stamped commands, the actuation delay, bad commands, sensor stamps off
+the tick."""
 
 from __future__ import annotations
 
@@ -418,6 +419,27 @@ def test_sensor_stamps_can_be_offset_from_the_tick() -> None:
         ticks = {stamp_ns(m) for m in recorder.get("joint_states")}
         imu = sorted(stamp_ns(m) for m in recorder.get("imu/data"))
         assert imu[0] == 0 and all(s + 3_000_000 in ticks for s in imu[1:])
+
+
+def test_commands_act_actuation_delay_ticks_after_the_tick_they_answer() -> None:
+    """actuation_delay 3: the stub's answer to tick k (arm effort 0.01 k) drives the arm at tick k + 3,
+    and its first answer at ticks 0 to 3."""
+    with harness() as h:
+        simulator = h.simulator(actuation_delay=3)
+        stub = h.add(StubController(stamped=True, context=h.context, namespace="iauv"))
+        stub.before_answer = lambda: setattr(stub, "arm_effort", 0.01 * stub.ticks)
+        applied: list[tuple[int, float]] = []
+        apply = simulator.apply
+
+        def record(now: int, commands: dict[str, np.ndarray | None]) -> None:
+            applied.append((now, float(commands["arm"][0])))
+            apply(now, commands)
+
+        simulator.apply = record
+        assert wait_for(lambda: simulator.count_publishers("/iauv/arm/command") > 0)
+        run_simulator(simulator, 0.2)
+    assert [now for now, _ in applied] == [k * SIM.period_ns for k in range(20)]
+    assert [effort for _, effort in applied] == pytest.approx([0.01 * max(k - 3, 0) for k in range(20)])
 
 
 BAD_COMMANDS = [

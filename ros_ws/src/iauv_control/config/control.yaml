@@ -102,6 +102,13 @@
       # the grasped object's 7.9 N weight 0.1-0.15 m off its axis (1 N m); at its own inertia it would
       # sag 0.2 rad, and it oscillated at 0.4 Hz with the object in the hand.
       joint_inertia_floor: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3]
+      # The gains from the whole joint-space inertia, K = J w^2 with J = M(q) + armature (raised to the
+      # floor on its diagonal): every mode of the arm's joints then closes at the 1.5 Hz above. From
+      # its diagonal alone (each joint's own M_ii, "diagonal", the gains of every campaign before
+      # 2026-12-18) the coupled modes close between 0.9 and 7 Hz at the rest pose, and one control
+      # period of actuation delay (a free-running world's, or simulator.actuation_delay 1) made the
+      # pitch-plane joints 2, 4 and 6 oscillate at 7-10 Hz and the mission abort.
+      joint_gain_inertia: matrix
       joint_integral_limit: 30.0  # [N m]
       armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
       # Beyond the paper: the measured palm's position error integrated into the CLIK's goal

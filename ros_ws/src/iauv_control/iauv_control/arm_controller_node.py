@@ -97,7 +97,7 @@ class ArmControllerNode(TickedNode):
             )
         self.last_qdot_ref = target.qdot
         error = robot.arm_positions(target.q) - robot.arm_positions(q)
-        effort = self.pid.effort(np.diag(mass), error, target.qdot - qdot, feedforward)
+        effort = self.pid.effort(mass, error, target.qdot - qdot, feedforward)
         command = JointState(name=list(ARM_JOINTS), effort=[float(e) for e in effort])
         command.header.stamp = to_stamp(tick.stamp)
         self.command_pub.publish(command)

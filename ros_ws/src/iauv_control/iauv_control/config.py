@@ -20,7 +20,7 @@ from iauv_control.arm_reference import ArmMotion
 from iauv_control.clik import ClikGains
 from iauv_control.finger_control import FingerGains
 from iauv_control.gripper_reference import GripperMotion
-from iauv_control.joint_control import JointPidGains
+from iauv_control.joint_control import GainInertia, JointPidGains
 from iauv_control.palm_correction import PalmCorrectionGains
 from iauv_control.path_offset import PathOffsetSettings
 from iauv_control.pid import PidGains
@@ -127,6 +127,9 @@ class Arm(Schema):
     joint_damping_ratio: float = field("joint PID damping ratio", gt=0.0)
     joint_integral_ratio: float = field("ki = kp w ratio", ge=0.0)
     joint_inertia_floor: Vector7 = field("least inertia the gains assume, per joint", "kg m^2")
+    joint_gain_inertia: GainInertia = field(
+        "the joint PIDs' gains from the whole joint-space inertia M(q) (matrix) or from its diagonal"
+    )
     joint_integral_limit: float = field("torque the integral may hold", "N m", ge=0.0)
     armature: float = field("the drives' reflected rotor inertia (not in the URDF)", "kg m^2", ge=0.0)
     palm_correction_gain: float = field(
@@ -185,6 +188,7 @@ class Arm(Schema):
             self.joint_integral_limit,
             self.armature,
             tuple(self.joint_inertia_floor),
+            self.joint_gain_inertia,
         )
 
 

@@ -22,6 +22,10 @@
                                   # that the run stays the run; a dead one loses its liveliness within ~a lease
     command_timeout: 0.5          # [s] a topic silent this long puts its actuators in the safe state: zero
                                   # thrust; arm and fingers holding where they are (docs/interfaces.md)
+    # Actuation latency: the commands that answered tick k drive the actuators from tick k + this
+    # (iauv_sim.actuation_delay), the same in every run; a free-running world adds its own late answers.
+    # 0: lockstep applies a tick's commands to that tick's step.
+    actuation_delay: 0            # [ticks]
     # The safe state of an actuator whose controller is silent (command_timeout): thrusters at zero, and the
     # joints held where they were when it began by a PD, as a drive's position hold does. At 200 N m/rad and
     # 10 N m s/rad a wrist joint (0.13 kg m^2 with its rotor) is critically damped and the shoulder sags

@@ -308,6 +308,7 @@ class Simulator(Schema):
         gt=0.0,
     )
     command_timeout: float = field("a topic silent this long puts its actuators in the safe state", "s", gt=0.0)
+    actuation_delay: int = field("the commands that answered tick k act from tick k + this", "ticks", ge=0, le=100)
     safe_state: SafeState
     lockstep_wait_for_peers: bool = field("peers start-up: wait for a publisher on every lockstep topic")
     startup_settle: float = field("peers start-up: extra wait after the peers appeared", "s (wall)", ge=0.0)

@@ -48,6 +48,7 @@ from visualization_msgs.msg import MarkerArray
 
 from iauv_msgs.msg import ContactArray, Readiness, SimulatorInfo, ThrusterCommand
 from iauv_sim import ros_messages as msgs
+from iauv_sim.actuation_delay import ActuationDelay
 from iauv_sim.command_gate import ARM, GRIPPER, THRUSTERS, CommandGate
 from iauv_sim.commands import Fault, validate_efforts, validate_thrust
 from iauv_sim.config import SimulatorParameters, rate_parameters
@@ -114,6 +115,7 @@ class Simulator(LeanNode):
             c.control_period / c.realtime_factor,
             realtime=c.stepping == "realtime",
         )
+        self.actuation_delay: ActuationDelay[dict[str, np.ndarray | None]] = ActuationDelay(c.actuation_delay)
         self.rejected: dict[tuple[str, Fault], int] = {}
         self.hold: dict[str, np.ndarray] = {}  # joint positions an actuator in its safe state holds
         self.tick = 0
@@ -571,7 +573,7 @@ class Simulator(LeanNode):
                 delay = wall_start + (self.tick + 1) * c.control_period / c.realtime_factor - time.monotonic()
                 if delay > 0.0:
                     time.sleep(delay)
-            self.apply(now, self.gate.close(now))
+            self.apply(now, self.actuation_delay(self.gate.close(now)))
             self.model.advance(c.control_period)
             self.tick += 1
 
