@@ -11,6 +11,7 @@ import shutil
 import signal
 import socket
 import subprocess
+import threading
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -35,6 +36,7 @@ parameters:
   sequencer: {phases: {timeouts: {NAVIGATION: 60.0, TRACKING: 1.5, POSITIONING: 15.0, GRASPING: 10.0, LIFTING: 15.0}}}
 """
 TOPICS = ("/iauv/joint_states", "/tf", "/iauv/camera/image_raw")
+LATE_CLIENT_PATIENCE = 60.0  # [s] the late client gets this long to receive the description
 
 
 @pytest.fixture(scope="module")
@@ -171,7 +173,9 @@ def test_a_late_client_gets_the_latched_description_and_an_unwatched_topic_costs
 ) -> None:
     """`scripts/iauv live` attached to a graph of a latched description and a 200 Hz stream: a client
     connecting seconds later still receives the description (the bridge subscribes afresh), and the
-    stream, which no client watches, is never subscribed to, so nothing of it is forwarded."""
+    stream, which no client watches, is never subscribed to, so nothing of it is forwarded. The stream
+    goes on until the client has the description (the bridge finds new topics twice a second, and a
+    loaded machine once took longer than the 2.5 s a client used to listen for: nothing arrived)."""
     context = Context()
     rclpy.init(context=context)
     node = Node("graph", context=context)
@@ -180,22 +184,36 @@ def test_a_late_client_gets_the_latched_description_and_an_unwatched_topic_costs
     description.publish(String(data="<robot name='late'/>"))
     port = free_port()
     live = subprocess.Popen([IAUV, "live", str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines: list[str] = []
     try:
-        sent, deadline = 0, time.monotonic() + 6.0
+        sent, started = 0, time.monotonic()
         viewer = None
-        while time.monotonic() < deadline:
+        while time.monotonic() < started + LATE_CLIENT_PATIENCE:
             stream.publish(String(data=f"{sent}"))
             sent += 1
-            if viewer is None and deadline - time.monotonic() < 3.0:  # seconds after the bridge came up
+            if viewer is None and time.monotonic() > started + 3.0:  # seconds after the bridge came up
                 viewer = subprocess.Popen(
-                    ["node", "client.mjs", f"ws://127.0.0.1:{port}", "2.5", "/late/robot_description"],
+                    [
+                        "node",
+                        "client.mjs",
+                        f"ws://127.0.0.1:{port}",
+                        str(LATE_CLIENT_PATIENCE),
+                        "/late/robot_description",
+                    ],
                     cwd=client,
                     stdout=subprocess.PIPE,
                     text=True,
                 )
+                reader = threading.Thread(target=lambda v=viewer: lines.extend(v.stdout), daemon=True)
+                reader.start()
+            if lines and sent > 500:
+                break
             time.sleep(0.005)
         assert viewer is not None
-        seen, _ = viewer.communicate(timeout=60)
+        viewer.terminate()
+        viewer.wait(timeout=30)
+        reader.join(timeout=30)
+        seen = "".join(lines)
     finally:
         live.send_signal(signal.SIGINT)
         log, _ = live.communicate(timeout=30)

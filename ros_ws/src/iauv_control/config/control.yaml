@@ -104,10 +104,11 @@
       joint_inertia_floor: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3]
       # The gains from the whole joint-space inertia, K = J w^2 with J = M(q) + armature (raised to the
       # floor on its diagonal): every mode of the arm's joints then closes at the 1.5 Hz above. From
-      # its diagonal alone (each joint's own M_ii, "diagonal", the gains of every campaign before
-      # 2026-12-18) the coupled modes close between 0.9 and 7 Hz at the rest pose, and one control
-      # period of actuation delay (a free-running world's, or simulator.actuation_delay 1) made the
-      # pitch-plane joints 2, 4 and 6 oscillate at 7-10 Hz and the mission abort.
+      # its diagonal alone (each joint's own M_ii, "diagonal": the gains of every campaign in
+      # docs/results.md run before commit fdcc5f0) the coupled modes close between 0.9 and 7 Hz at the
+      # rest pose, and one control period of actuation delay (a free-running world's, or
+      # simulator.actuation_delay 1) made the pitch-plane joints 2, 4 and 6 oscillate at 7-10 Hz and
+      # the mission abort.
       joint_gain_inertia: matrix
       joint_integral_limit: 30.0  # [N m]
       armature: 0.061             # reflected rotor inertia [kg m^2] (the drives' data)
