@@ -1,7 +1,7 @@
 """The lean executor (iauv_common.ros.executor): callbacks of one wait in creation order, entities added
 and destroyed while it spins, a shutdown from another thread while it waits (which once freed the
-wait set's guard condition under rcl_wait and crashed the process), QoS events polled, not waited on
-at every wait, and deferred work after what is ready."""
+wait set's guard condition under rcl_wait and crashed the process), and QoS events polled, not waited on
+at every wait."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from contextlib import suppress
 
 import pytest
 import rclpy
-from iauv_common.ros.executor import DEFERRED_WAITS, EVENT_POLL_PERIOD, LeanExecutor
+from iauv_common.ros.executor import EVENT_POLL_PERIOD, LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from rclpy.context import Context
 from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
@@ -137,64 +137,4 @@ def test_waits_between_event_polls_leave_the_event_handlers_out(context: Context
     assert 1 <= len(added) <= polls_due
     assert len(added) < waits
     executor.shutdown()
-    node.destroy_node()
-
-
-def test_deferred_work_runs_once_what_is_ready_is_handled(context: Context) -> None:
-    """The first subscription's callback defers its work: the second one's message, ready in the same
-    wait, is handled before it; the deferred work runs at the next wait that finds nothing else."""
-    node = LeanNode("deferring", context=context)
-    seen: list[str] = []
-
-    def on_first(_message: Int32) -> None:
-        seen.append("first")
-        node.defer(lambda: seen.append("x"))
-
-    node.create_subscription(Int32, "first", on_first, 10)
-    node.create_subscription(Int32, "second", lambda _m: seen.append("second"), 10)
-    publishers = [node.create_publisher(Int32, name, 10) for name in ("first", "second")]
-    executor = LeanExecutor(context=context)
-    executor.add_node(node)
-    assert wait_for(lambda: all(p.get_subscription_count() == 1 for p in publishers))
-    for publisher in publishers:
-        publisher.publish(Int32(data=1))
-    time.sleep(0.2)
-    executor.spin_once(timeout_sec=1.0)
-    assert seen == ["first", "second"]
-    executor.spin_once(timeout_sec=1.0)  # nothing ready
-    assert seen == ["first", "second", "x"]
-    executor.shutdown()
-    node.destroy_node()
-
-
-def test_deferred_work_runs_though_every_wait_finds_work(context: Context) -> None:
-    """A process that always has a message waiting still runs deferred work, at the end of the
-    DEFERRED_WAITS-th wait after the one that deferred it, in the order it was deferred."""
-    node = LeanNode("busy", context=context)
-    seen: list[object] = []
-
-    def on_message(message: Int32) -> None:
-        seen.append(message.data)
-        node.defer(lambda: seen.append(f"x{message.data}"))
-
-    node.create_subscription(Int32, "busy", on_message, 10)
-    publisher = node.create_publisher(Int32, "busy", 10)
-    executor = LeanExecutor(context=context)
-    executor.add_node(node)
-    assert wait_for(lambda: publisher.get_subscription_count() == 1)
-    for data in range(5):
-        publisher.publish(Int32(data=data))
-        time.sleep(0.1)  # in before the wait, which only looks while work is deferred
-        executor.spin_once(timeout_sec=1.0)
-    assert DEFERRED_WAITS == 2
-    assert seen == [0, 1, 2, "x0", 3, "x1", 4, "x2"]
-    executor.shutdown()
-    node.destroy_node()
-
-
-def test_a_node_under_another_executor_does_deferred_work_at_once(context: Context) -> None:
-    node = LeanNode("elsewhere", context=context)
-    seen: list[str] = []
-    node.defer(lambda: seen.append("x"))  # in no executor
-    assert seen == ["x"]
     node.destroy_node()

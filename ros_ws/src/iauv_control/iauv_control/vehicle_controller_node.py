@@ -119,12 +119,9 @@ class VehicleControllerNode(TickedNode):
             self.thrust_pub.publish(command)
         else:
             self.thrust_v1_pub.publish(Float64MultiArray(data=values))
-        self.defer(lambda: self.publish_reference(tick.stamp, reference))  # after the other controllers' answers
-
-    def publish_reference(self, stamp: int, reference: VehicleState) -> None:
         self.reference_pub.publish(
             odometry(
-                stamp,
+                tick.stamp,
                 contract.WORLD,
                 contract.BASE_LINK,
                 reference.position,

@@ -22,8 +22,6 @@ state goes non-finite is set back to its last finite state, and says so.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
-
 import numpy as np
 from geometry_msgs.msg import TwistWithCovarianceStamped
 from iauv_common import contract
@@ -37,14 +35,12 @@ from iauv_common.ros.qos import RELIABLE, SENSOR
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.ticked_node import Tick, TickedNode
 from nav_msgs.msg import Odometry
-from numpy.typing import NDArray
 from sensor_msgs.msg import FluidPressure, Imu, NavSatFix, NavSatStatus
 from tf2_msgs.msg import TFMessage
 
 from iauv_perception.config import NavigationParameters
 from iauv_perception.navigation_filter import FilterConfig, NavigationFilter
 
-Array = NDArray[np.float64]
 MEASUREMENT_ORDER = {"pressure": 0, "dvl": 1, "gps": 2}  # within one stamp
 BACKLOG = 1000  # samples kept while no tick consumes them (before the robot's description arrives)
 
@@ -113,96 +109,65 @@ class Navigation(TickedNode):
         if self.robot is not None:
             self.reset_filters(self.robot)
 
-    def take(self, until: int) -> list[tuple[int, str, object]]:
-        """The measurements stamped up to `until` [ns], taken out, in stamp order, then pressure, DVL, GPS."""
+    def fuse(self, until: int) -> None:
+        """The measurements stamped up to `until` [ns], in stamp order, then pressure, DVL, GPS."""
         ready = sorted((m for m in self.measurements if m[0] <= until), key=lambda m: (m[0], MEASUREMENT_ORDER[m[1]]))
         self.measurements = [m for m in self.measurements if m[0] > until]
-        return ready
-
-    def fuse(self, f: NavigationFilter, measurements: list[tuple[int, str, object]]) -> None:
-        """The measurements into filter `f`: DVL into both filters, pressure and GPS into the global one."""
         p = self.params
-        for _, kind, message in measurements:
-            if kind == "dvl":
-                f.update_dvl(vector_of(message.twist.twist.linear))
-            elif f is not self.filter:
-                continue
-            elif kind == "pressure":
+        for _, kind, message in ready:
+            if kind == "pressure":
                 depth = (message.fluid_pressure - p.atmospheric_pressure) / (p.water_density * p.gravity)
-                f.update_height(p.world_origin_depth - depth)
+                self.filter.update_height(p.world_origin_depth - depth)
+            elif kind == "dvl":
+                velocity = vector_of(message.twist.twist.linear)
+                self.filter.update_dvl(velocity)
+                self.local.update_dvl(velocity)
             elif kind == "gps" and message.status.status >= NavSatStatus.STATUS_FIX:
                 east, north = geodetic_to_local(
                     message.latitude, message.longitude, p.datum_latitude, p.datum_longitude
                 )
-                f.update_gps(east, north)
+                self.filter.update_gps(east, north)
 
-    def advance(
-        self, f: NavigationFilter, tick: Tick, samples: list[tuple[int, Imu]], take: Callable[[int], list]
-    ) -> bool:
-        """Filter `f` to the tick: each IMU sample predicts, the measurements up to it (`take`) are fused,
-        then its orientation; then the rest of the way to the tick. False while `f` has no estimate."""
+    def answer(self, tick: Tick) -> None:
         # The slower sensors' measurements are fused a tick after their stamp: by then every one of
         # them is in (the tick's own might not be, on another topic than the tick), so that the
         # estimate of a tick never depends on which message the middleware delivered first.
         cutoff = self.sync.previous if self.sync.previous is not None else -1
-        if f.time is not None:
-            self.fuse(f, take(cutoff))
-        for stamp, message in samples:
-            orientation = rotation_of(message.orientation)
-            if f.time is None and np.all(np.isfinite(orientation)):
-                f.initialise_attitude(orientation)
-            f.predict(stamp * 1e-9, vector_of(message.linear_acceleration), vector_of(message.angular_velocity))
-            self.fuse(f, take(min(stamp, cutoff)))
-            f.update_orientation(orientation)
-        if f.time is None:
-            return False  # no IMU sample yet: nothing to estimate from
-        f.predict(tick.time)  # the rest of the way to the tick, with the last sample
-        self.fuse(f, take(cutoff))
-        return True
-
-    def answer(self, tick: Tick) -> None:
-        """The local estimate first, which the controllers wait for; the global one and /tf deferred
-        (off the critical path, iauv_common.ros.executor), with the same samples and measurements: the
-        two filters share nothing, so each computes what it would have computed first."""
+        if self.filter.time is not None:
+            self.fuse(cutoff)
         samples = sorted((s for s in self.samples if s[0] <= tick.stamp), key=lambda s: s[0])
         self.samples = [s for s in self.samples if s[0] > tick.stamp]
-        batches: list[list[tuple[int, str, object]]] = []
-
-        def take(until: int) -> list[tuple[int, str, object]]:
-            batches.append(self.take(until))
-            return batches[-1]
-
-        local = self.local
-        if not self.advance(local, tick, samples, take):
-            return
-        self.check(local, contract.NAVIGATION_ODOM_LOCAL, tick)
-        self.local_pub.publish(estimate(local, tick.stamp, contract.ODOM))
-        odom_base = homogeneous(local.rotation, local.position)
-        self.defer(lambda: self.answer_global(self.filter, tick, samples, iter(batches), odom_base))
-
-    def answer_global(
-        self, f: NavigationFilter, tick: Tick, samples: list[tuple[int, Imu]], batches: Iterator, odom_base: Array
-    ) -> None:
-        """navigation/odom and /tf of a tick whose local estimate is out: `odom_base`, odom -> base_link."""
-        if f is not self.filter:
-            return  # a restart came in between
-        if not self.advance(f, tick, samples, lambda _until: next(batches)):
-            return
-        self.check(f, contract.NAVIGATION_ODOM, tick)
-        self.odom_pub.publish(estimate(f, tick.stamp, contract.WORLD))
-        self.tf_pub.publish(transforms(homogeneous(f.rotation, f.position), odom_base, tick.stamp))
-
-    def check(self, f: NavigationFilter, name: str, tick: Tick) -> None:
-        if f.guard():
-            self.get_logger().error(
-                f"{name}: the filter went non-finite at {tick.time:.2f} s and was set back to its last "
-                f"finite state (reset {f.resets})"
-            )
+        for stamp, message in samples:
+            orientation = rotation_of(message.orientation)
+            if self.filter.time is None and np.all(np.isfinite(orientation)):
+                self.filter.initialise_attitude(orientation)
+                self.local.initialise_attitude(orientation)
+            specific_force, rate = vector_of(message.linear_acceleration), vector_of(message.angular_velocity)
+            for f in (self.filter, self.local):
+                f.predict(stamp * 1e-9, specific_force, rate)
+            self.fuse(min(stamp, cutoff))
+            self.filter.update_orientation(orientation)
+            self.local.update_orientation(orientation)
+        if self.filter.time is None:
+            return  # no IMU sample yet: nothing to estimate from
+        for f in (self.filter, self.local):
+            f.predict(tick.time)  # the rest of the way to the tick, with the last sample
+        self.fuse(cutoff)
+        for name, f in (("navigation/odom", self.filter), ("navigation/odom_local", self.local)):
+            if f.guard():
+                self.get_logger().error(
+                    f"{name}: the filter went non-finite at {tick.time:.2f} s and was set back to its last "
+                    f"finite state (reset {f.resets})"
+                )
+        self.odom_pub.publish(estimate(self.filter, tick.stamp, contract.WORLD))
+        self.local_pub.publish(estimate(self.local, tick.stamp, contract.ODOM))
+        self.tf_pub.publish(transforms(self.filter, self.local, tick.stamp))
 
 
-def transforms(world_base: Array, odom_base: Array, now: int) -> TFMessage:
-    """REP-105 on /tf: world -> odom (world_T_base @ inv(odom_T_base)) and odom -> base_link, from the
-    global and the local estimates of base_link (4 x 4 placements)."""
+def transforms(world: NavigationFilter, odom: NavigationFilter, now: int) -> TFMessage:
+    """REP-105 on /tf: world -> odom (world_T_base @ inv(odom_T_base)) and odom -> base_link."""
+    world_base = homogeneous(world.rotation, world.position)
+    odom_base = homogeneous(odom.rotation, odom.position)
     world_odom = world_base @ np.linalg.inv(odom_base)
     return TFMessage(
         transforms=[

@@ -23,14 +23,6 @@ Adding and checking one handler per subscription at every wait cost about 70 us 
 wait with 37 subscriptions (190 us of CPU per message instead of 120, same benchmark); the recorder
 waits 12 times a tick.
 
-Deferred work (`defer`): a callback runs once a wait finds nothing else ready, or at the latest at
-the end of the DEFERRED_WAITS-th wait after the one it was deferred in (a saturated process still does
-it). A node defers
-what no one waits for at the tick (its state and diagnostics topics), so that the messages the
-controllers and the simulator wait for go out first: in one process the stack's nodes share one
-thread, and a node's callback that also computes and publishes its diagnostics holds the next node's
-answer back by as much.
-
 It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait_for_message does.
 """
 
@@ -38,8 +30,6 @@ from __future__ import annotations
 
 import threading
 import time
-from collections import deque
-from collections.abc import Callable
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 
@@ -51,7 +41,6 @@ from rclpy.subscription import Subscription
 from rclpy.utilities import timeout_sec_to_nsec
 
 EVENT_POLL_PERIOD = 0.5  # s, steady: how often the QoS event handlers are waited on
-DEFERRED_WAITS = 2  # a callback deferred in one wait runs at the end of the second wait after it at the latest
 
 
 def _run(result: object) -> None:
@@ -105,18 +94,6 @@ class LeanExecutor(Executor):
         self._spinning = threading.Lock()  # held by the thread inside spin_once
         self._next_event_poll = 0.0  # time.monotonic() at which the QoS events are next waited on
         self._stale = True  # the entities may have changed since the last rebuild
-        self._deferred: deque[tuple[int, Callable[[], object]]] = deque()  # (the wait it was deferred in, callback)
-        self._waits = 0  # waits so far
-
-    def defer(self, callback: Callable[[], object]) -> None:
-        """Call `callback` in the spinning thread once a wait finds nothing ready, or at the end of the
-        DEFERRED_WAITS-th wait after this one at the latest; deferred callbacks run in the order they came."""
-        self._deferred.append((self._waits, callback))
-
-    def _run_deferred(self, older_than: int | None = None) -> None:
-        """The deferred callbacks (only those deferred before wait `older_than`, if given)."""
-        while self._deferred and (older_than is None or self._deferred[0][0] < older_than):
-            self._deferred.popleft()[1]()
 
     def _gather(self) -> tuple[tuple[int, ...], list, list, list, list, list]:
         nodes = self.get_nodes()
@@ -218,21 +195,14 @@ class LeanExecutor(Executor):
         timeout_sec = bound if timeout_sec is None or timeout_sec < 0 else min(timeout_sec, bound)
         for waitable in (*events, *e.waitables):
             waitable.add_to_wait_set(wait_set)
-        if self._deferred:
-            timeout_sec = 0.0  # only look: deferred work runs if nothing is ready
         wait_set.wait(timeout_sec_to_nsec(timeout_sec))
-        self._waits += 1
         if self._is_shutdown:
-            self._deferred.clear()
             self._release()
             return
         if not self._context.ok():
             self._release()
             raise ExternalShutdownException()
         ready_guards = wait_set.get_ready_entities("guard_condition")
-        if self._deferred and not self._anything_ready(wait_set, ready_guards, events, e.waitables):
-            self._run_deferred()
-            return
         for pointer in ready_guards:  # a guard condition's trigger is used up by the wait that sees it
             guard = e.guard_of.get(pointer)
             if guard is not None:
@@ -269,10 +239,3 @@ class LeanExecutor(Executor):
                 service.send_response(service.callback(request, service.srv_type.Response()), header)
         for waitable, taken in data:
             _run(waitable.execute(taken))
-        self._run_deferred(older_than=self._waits - DEFERRED_WAITS + 1)
-
-    @staticmethod
-    def _anything_ready(wait_set: object, ready_guards: list, events: tuple, waitables: list) -> bool:
-        if ready_guards or any(w.is_ready(wait_set) for w in (*events, *waitables)):
-            return True
-        return any(wait_set.get_ready_entities(kind) for kind in ("subscription", "timer", "service"))

@@ -10,13 +10,9 @@ executor stays cheap (iauv_common.ros.executor; `scripts/iauv bench executor` me
   say), naming the topic. A publisher's incompatibility is reported on the reader's side.
 - Reliable volatile publishers keep RELIABLE_PUBLISHER_DEPTH samples for readers that fall behind
   (iauv_common.ros.qos says why), whatever depth their profile gives.
-- `defer(callback)`: work no one waits for, run by the lean executor once what is ready has been
-  handled (iauv_common.ros.executor, "Deferred work"); under another executor, at once.
 """
 
 from __future__ import annotations
-
-from collections.abc import Callable
 
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
@@ -24,7 +20,6 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_policy_name_from_kind
 from rclpy.type_description_service import START_TYPE_DESCRIPTION_SERVICE_PARAM
 
-from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.qos import RELIABLE_PUBLISHER_DEPTH
 
 
@@ -35,14 +30,6 @@ class LeanNode(Node):
             overrides.append(Parameter(START_TYPE_DESCRIPTION_SERVICE_PARAM, value=False))
         options = {"start_parameter_services": False, **node_options, "parameter_overrides": overrides}
         super().__init__(name, **options)
-
-    def defer(self, callback: Callable[[], object]) -> None:
-        """Call `callback` off the critical path: after the lean executor has handled what is ready."""
-        executor = self.executor
-        if isinstance(executor, LeanExecutor):
-            executor.defer(callback)
-        else:
-            callback()
 
     def create_subscription(self, *args: object, event_callbacks: object = None, **kwargs: object) -> object:
         if event_callbacks is None:
