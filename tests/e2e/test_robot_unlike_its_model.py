@@ -1,11 +1,11 @@
-"""Missions in a world unlike the one the stack models (issue 14's acceptance; seed 1, noisy sensors,
-0.25 m/s), each of which completes: fingertip contact 20x as stiff as Table 6's (2e5 N/m, metal on a hard
-object, the default of other engines), sensor stamps that are not tick stamps, actuators that act a
-control period after the tick their commands answer, and a robot 10% heavier than its description says with its damping x1.5 in a 0.05 m/s current, where the hand also closes centred
-on the object. Before the palm correction (iauv_control.palm_correction) this mission aborted in LIFTING
-("grasp slipping"): the joint PIDs' lag left the hand closed 1 cm off the object's axis, the fingers'
-pushes loaded their friction with 5-6 N of tangential force before the lift, and the heavier arm's lift
-broke one contact (docs/results.md, "The lift")."""
+"""Missions in a world unlike the one the stack models (issue 14's acceptance; seed 1, noisy sensors, 0.25 m/s),
+each of which completes: fingertip contact 20x as stiff as Table 6's (2e5 N/m, metal on a hard object, the
+default of other engines), sensor stamps that are not tick stamps, actuators that act a control period after
+the tick their commands answer, and a robot 10% heavier than its description says with its damping x1.5 in a
+0.05 m/s current, where the hand also closes centred on the object. Before the palm correction
+(iauv_control.palm_correction) this mission aborted in LIFTING ("grasp slipping"): the joint PIDs' lag left
+the hand closed 1 cm off the object's axis, the fingers' pushes loaded their friction with 5-6 N of tangential
+force before the lift, and the heavier arm's lift broke one contact (docs/results.md, "The lift")."""
 
 from __future__ import annotations
 
