@@ -15,7 +15,13 @@ from tests.support.configuration import control, robot, robot_model
 
 PERIOD = 0.01  # [s]
 GAINS = JointPidGains(
-    bandwidth=1.5, damping_ratio=0.8, integral_ratio=0.25, integral_limit=30.0, armature=0.0, inertia_floor=(0.0, 0.3)
+    bandwidth=1.5,
+    damping_ratio=0.8,
+    integral_ratio=0.25,
+    integral_limit=30.0,
+    armature=0.0,
+    inertia_floor=(0.0, 0.3),
+    inertia="matrix",
 )
 
 

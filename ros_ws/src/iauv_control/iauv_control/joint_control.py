@@ -19,8 +19,8 @@ class JointPidGains:
     integral_ratio: float  # ki = kp * omega * ratio [-]
     integral_limit: float  # torque the integral may hold [N m]
     armature: float  # reflected rotor inertia added to M_ii [kg m^2]
-    inertia_floor: tuple[float, ...] = (0.0,) * 7  # per joint, the least inertia the gains assume [kg m^2]
-    inertia: GainInertia = "matrix"  # the gains from the whole M(q) or from its diagonal only
+    inertia_floor: tuple[float, ...]  # per joint, the least inertia the gains assume [kg m^2]
+    inertia: GainInertia  # the gains from the whole M(q) or from its diagonal only
 
 
 def gain_inertia(mass: Array, gains: JointPidGains) -> Array:
