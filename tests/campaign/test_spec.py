@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 import re
 from pathlib import Path
@@ -161,19 +162,23 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
 
 @pytest.mark.parametrize(
     ("plain_spec", "balanced_spec"),
-    [("perception.yaml", "perception_balanced.yaml"), ("reliability.yaml", "reliability_balanced.yaml")],
+    [
+        ("perception.yaml", "perception_balanced.yaml"),
+        ("reliability.yaml", "reliability_balanced.yaml"),
+        ("speed_fast_arm.yaml", "speed_fast_arm_balanced.yaml"),
+    ],
 )
 def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_only(
     plain_spec: str, balanced_spec: str
 ) -> None:
     """Each *_balanced.yaml copies its plain campaign's runs so that the two compare run by run."""
     plain, balanced = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in (plain_spec, balanced_spec))
-    assert balanced["grid"] == plain["grid"] and balanced["draws"] == plain["draws"]
-    parameters = balanced["config"]["parameters"]
-    assert parameters.pop("control") == {"gripper": {"balance_floor": 0.65}}
-    if not parameters:
-        del balanced["config"]["parameters"]
-    assert balanced["config"] == plain.get("config", {})
+    assert balanced["grid"] == plain["grid"] and balanced.get("draws") == plain.get("draws")
+    expected = copy.deepcopy(plain.get("config", {}))
+    control = expected.setdefault("parameters", {}).setdefault("control", {})
+    assert "gripper" not in control
+    control["gripper"] = {"balance_floor": 0.65}
+    assert balanced["config"] == expected
 
 
 def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_markers_and_camera_only() -> None:
