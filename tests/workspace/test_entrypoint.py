@@ -15,6 +15,10 @@ from iauv_tools.environment import REPO
 pytestmark = pytest.mark.process
 
 IAUV = str(REPO / "scripts" / "iauv")
+# How long a probe waits for a node started beside it [s]: its imports and the simulator's model take a
+# few seconds on an idle machine, but beside three campaigns the simulator's test once failed with 60 s
+# for its /clock and 30 s for its shutdown (which of the two ran out was not recorded).
+PATIENCE = 240.0
 
 
 def iauv(*arguments: str, env: dict[str, str] | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
@@ -81,17 +85,17 @@ def test_run_starts_the_simulator_node_and_ctrl_c_stops_it_cleanly() -> None:
         "from rosgraph_msgs.msg import Clock\n"
         "rclpy.init(); n = rclpy.create_node('probe'); got = []\n"
         "n.create_subscription(Clock, '/clock', got.append, 10)\n"
-        "end = time.monotonic() + 60\n"
+        f"end = time.monotonic() + {PATIENCE}\n"
         "while not got and time.monotonic() < end: rclpy.spin_once(n, timeout_sec=0.1)\n"
         "print('clock' if got else 'silent')\n"
     )
     try:
-        result = iauv("exec", "python", "-c", probe, timeout=120)
+        result = iauv("exec", "python", "-c", probe, timeout=PATIENCE + 60)
         assert result.stdout.strip() == "clock", result.stderr
     finally:
         time.sleep(0.5)
         process.send_signal(signal.SIGINT)
-        output, _ = process.communicate(timeout=30)
+        output, _ = process.communicate(timeout=60)
     assert process.returncode == 0, output[-2000:]
     assert "Traceback" not in output
 
@@ -114,15 +118,15 @@ def test_run_starts_the_sequencer_alone_and_it_says_what_the_stack_waits_for() -
         "from iauv_msgs.msg import Readiness\n"
         "rclpy.init(); n = rclpy.create_node('probe'); got = []\n"
         "n.create_subscription(Readiness, '/iauv/stack/ready', got.append, LATCHED)\n"
-        "end = time.monotonic() + 60\n"
+        f"end = time.monotonic() + {PATIENCE}\n"
         "while not got and time.monotonic() < end: rclpy.spin_once(n, timeout_sec=0.1)\n"
         "print(got[-1].ready, got[-1].detail) if got else print('silent')\n"
     )
     try:
-        result = iauv("exec", "python", "-c", probe, timeout=120)
+        result = iauv("exec", "python", "-c", probe, timeout=PATIENCE + 60)
     finally:
         process.send_signal(signal.SIGINT)
-        output, _ = process.communicate(timeout=30)
+        output, _ = process.communicate(timeout=60)
     assert result.stdout.startswith("False "), result.stdout + result.stderr
     assert "/iauv/navigation (not started)" in result.stdout and "robot_description" in result.stdout
     assert process.returncode == 0 and "Traceback" not in output, output[-2000:]
