@@ -21,6 +21,7 @@ from typing import Any
 
 import pytest
 
+from iauv_tools.campaign.success import shortfalls
 from tests.support.missions import phase_start, run_configured_mission
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
@@ -29,13 +30,10 @@ CONFIG = "mission: {post_completion_time: 0.5}\n"
 
 
 def assert_succeeded(run: dict[str, Any]) -> None:
-    """COMPLETED, the object held at the end 5 cm or more above where it lay, the fingertip forces within
-    their limit."""
+    """Success as a campaign judges it (iauv_tools.campaign.success)."""
     metrics = run["metrics"]
-    assert metrics["final_phase"] == "COMPLETED", (metrics["final_reason"], run["stderr"][-3000:])
-    grasp = metrics["grasp"]
-    assert grasp["held_at_end"] and grasp["lift_at_end"] >= 0.05, grasp
-    assert grasp["within_force_limit"], grasp
+    missing = shortfalls(metrics["final_phase"], metrics)
+    assert not missing, (missing, metrics["final_reason"], run["stderr"][-3000:])
 
 
 def test_at_0_30_m_s_the_grasp_is_as_short_in_travel_as_at_0_25_and_the_object_is_lifted(tmp_path: Path) -> None:
