@@ -161,23 +161,25 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
 
 
 @pytest.mark.parametrize(
-    ("plain_spec", "balanced_spec"),
+    ("plain_spec", "balanced_spec", "block"),
     [
-        ("perception.yaml", "perception_balanced.yaml"),
-        ("reliability.yaml", "reliability_balanced.yaml"),
-        ("speed_fast_arm.yaml", "speed_fast_arm_balanced.yaml"),
+        ("perception.yaml", "perception_balanced.yaml", "gripper"),
+        ("reliability.yaml", "reliability_balanced.yaml", "gripper"),
+        ("speed_fast_arm.yaml", "speed_fast_arm_balanced.yaml", "above_design_speed"),  # at 0.4 m/s
     ],
 )
 def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_only(
-    plain_spec: str, balanced_spec: str
+    plain_spec: str, balanced_spec: str, block: str
 ) -> None:
-    """Each *_balanced.yaml copies its plain campaign's runs so that the two compare run by run."""
+    """Each *_balanced.yaml copies its plain campaign's runs so that the two compare run by run: the
+    balance floor set (in control's `block`, the one that applies at the campaign's speeds) is the only
+    difference."""
     plain, balanced = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in (plain_spec, balanced_spec))
     assert balanced["grid"] == plain["grid"] and balanced.get("draws") == plain.get("draws")
     expected = copy.deepcopy(plain.get("config", {}))
-    control = expected.setdefault("parameters", {}).setdefault("control", {})
-    assert "gripper" not in control
-    control["gripper"] = {"balance_floor": 0.65}
+    settings = expected.setdefault("parameters", {}).setdefault("control", {}).setdefault(block, {})
+    assert settings.get("balance_floor", 1.0) == 1.0
+    settings["balance_floor"] = 0.65
     assert balanced["config"] == expected
 
 

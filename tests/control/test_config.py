@@ -1,5 +1,6 @@
 """iauv_control.config: the settings the controllers' schema derives. The grasp's durations keep the
-paper's speeds exactly as they were and shrink above the speed they are laid out for."""
+paper's speeds exactly as they were and shrink above the speed they are laid out for; the arm and the
+grip take above_design_speed's settings there."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from iauv_common.parameter_files import package_defaults
 from iauv_common.validation import ConfigurationError
 
 from tests.support.configuration import control
@@ -60,3 +62,24 @@ def test_a_design_speed_that_is_not_a_speed_is_refused() -> None:
     with pytest.raises(ConfigurationError) as raised:
         control(reference={"grasp_design_speed": 0.0})
     assert any("grasp_design_speed" in problem for problem in raised.value.problems), raised.value.problems
+
+
+@pytest.mark.parametrize("speed", [0.1, 0.2, 0.25])
+def test_up_to_the_design_speed_the_arm_and_the_grip_keep_their_own_settings(speed: float) -> None:
+    shipped = package_defaults("iauv_control", "control")
+    p = control(reference={"cruise_speed": speed})
+    assert p.arm.model_dump() == shipped["arm"]
+    assert p.gripper.model_dump() == shipped["gripper"]
+
+
+@pytest.mark.parametrize("speed", [0.3, 0.4, 0.5])
+def test_above_the_design_speed_the_arm_is_faster_and_the_grip_balanced(speed: float) -> None:
+    shipped = package_defaults("iauv_control", "control")
+    faster = {"joint_bandwidth": 2.0, "max_joint_speed": 1.9, "balance_floor": 0.65}
+    p = control(reference={"cruise_speed": speed}, above_design_speed=faster)
+    assert (p.arm.joint_bandwidth, p.arm.max_joint_speed, p.gripper.balance_floor) == (2.0, 1.9, 0.65)
+    assert p.arm.joint_gains().bandwidth == 2.0 and p.arm.clik_gains().max_joint_speed == 1.9
+    # nothing else moves
+    assert p.arm.model_dump() == shipped["arm"] | {"joint_bandwidth": 2.0, "max_joint_speed": 1.9}
+    assert p.gripper.model_dump() == shipped["gripper"] | {"balance_floor": 0.65}
+    assert p.above_design_speed.model_dump() == faster

@@ -15,3 +15,16 @@ def test_a_balance_floor_at_or_below_the_grip_fraction_is_refused() -> None:
         sequencer(gripper={"balance_floor": 0.6}, phases={"grip_fraction": 0.6})
     assert sequencer(gripper={"balance_floor": 0.65}, phases={"grip_fraction": 0.6}).gripper.balance_floor == 0.65
     assert sequencer(gripper={"balance_floor": 1.0}, phases={"grip_fraction": 1.0}).gripper.balance_floor == 1.0
+
+
+def test_above_the_design_speed_the_balance_floor_that_applies_is_checked() -> None:
+    """Faster than reference.grasp_design_speed the gripper takes above_design_speed's floor: that is
+    the one the grip fraction must stay under."""
+    with pytest.raises(ConfigurationError, match="balance_floor"):
+        sequencer(
+            reference={"cruise_speed": 0.4}, above_design_speed={"balance_floor": 0.6}, phases={"grip_fraction": 0.6}
+        )
+    assert (
+        sequencer(reference={"cruise_speed": 0.25}, above_design_speed={"balance_floor": 0.6}).gripper.balance_floor
+        == 1.0
+    )

@@ -9,7 +9,7 @@ checks it against our simulator's robot.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from iauv_common import contract
@@ -250,6 +250,16 @@ class Gripper(Schema):
         )
 
 
+class AboveDesignSpeed(Schema):
+    """What the arm and the grip take instead of their own values when the cruise speed is above
+    reference.grasp_design_speed (ControlParameters puts them in place): up to it every mission
+    computes what the paper's speeds were validated with."""
+
+    joint_bandwidth: float = field("replaces arm.joint_bandwidth", "Hz", gt=0.0)
+    max_joint_speed: float = field("replaces arm.max_joint_speed", "rad/s", gt=0.0)
+    balance_floor: float = field("replaces gripper.balance_floor", ge=0.0, le=1.0)
+
+
 class Tracking(Schema):
     position_drift: float = field("how fast the object track may forget its position", "m/sqrt(s)", ge=0.0)
     angle_drift: float = field("how fast it may forget its orientation", "rad/sqrt(s)", ge=0.0)
@@ -271,4 +281,20 @@ class ControlParameters(Schema):
     reference: Reference
     arm: Arm
     gripper: Gripper
+    above_design_speed: AboveDesignSpeed
     tracking: Tracking
+
+    @model_validator(mode="before")
+    @classmethod
+    def _above_design_speed(cls, data: Any) -> Any:
+        """Above reference.grasp_design_speed, arm and gripper carry above_design_speed's values (an
+        incomplete tree is left to the fields' own validation to report)."""
+        try:
+            reference, arm, gripper, faster = (data[k] for k in ("reference", "arm", "gripper", "above_design_speed"))
+            if not reference["cruise_speed"] > reference["grasp_design_speed"]:
+                return data
+            arm = {**arm, "joint_bandwidth": faster["joint_bandwidth"], "max_joint_speed": faster["max_joint_speed"]}
+            gripper = {**gripper, "balance_floor": faster["balance_floor"]}
+        except (KeyError, TypeError):
+            return data
+        return {**data, "arm": arm, "gripper": gripper}
