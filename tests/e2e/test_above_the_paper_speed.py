@@ -11,7 +11,14 @@ hand pushed the object 5 cm aside and let go of it on the floor.
 At 0.35 m/s, with the joint gains from each joint's own inertia (arm.joint_gain_inertia diagonal), the
 hand aligned over the object only after 3.96 s of positioning, the wrist's reference at its speed
 limit in 18% of those ticks, and the grasp slipped in the lift; with the gains from the whole M(q) it
-aligns after 3.37 s, never at the limit, and the mission completes.
+aligns after 3.37 s, never at the limit. Above the design speed the arm now runs at 2 Hz and 1.9 rad/s
+with the grip balanced (control.yaml's above_design_speed): it aligns after about 3 s.
+
+Two failures of the 40-seed campaigns with the arm's own 1.5 Hz and 1.5 rad/s, each now a test: at
+0.35 m/s seed 10 the hand followed the object 1.5-6 cm off its reference and the positioning timed
+out; at 0.30 m/s seed 11 the hand came over the passing object 4-7 cm behind it, and an open finger,
+its tip below the object's top, slid along its side and struck it at 45 N for one sample, past the
+20 N limit, 1 s before the grasp.
 """
 
 from __future__ import annotations
@@ -19,7 +26,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
+from iauv_mission.report.series import load_series
 
 from iauv_tools.campaign.success import shortfalls
 from tests.support.missions import phase_start, run_configured_mission
@@ -48,4 +57,20 @@ def test_at_0_35_m_s_the_hand_aligns_in_time_and_the_object_is_lifted(tmp_path: 
     run = run_configured_mission(tmp_path, CONFIG, speed=0.35)
     assert_succeeded(run)
     positioning = phase_start(run["transitions"], "GRASPING") - phase_start(run["transitions"], "POSITIONING")
-    assert positioning < 3.7, positioning  # 3.96 s with the diagonal's gains, 3.37 s with M(q)'s
+    assert positioning < 3.7, positioning  # 3.96 s with the diagonal's gains, 3.37 s with M(q)'s at 1.5 Hz
+
+
+def test_at_0_35_m_s_seed_10_the_hand_aligns_in_time(tmp_path: Path) -> None:
+    run = run_configured_mission(tmp_path, CONFIG, seed=10, speed=0.35)
+    assert_succeeded(run)
+    positioning = phase_start(run["transitions"], "GRASPING") - phase_start(run["transitions"], "POSITIONING")
+    assert positioning < 3.7, positioning  # timed out after 15 s at 1.5 Hz and 1.5 rad/s
+
+
+def test_at_0_30_m_s_seed_11_no_finger_touches_the_object_before_the_grasp(tmp_path: Path) -> None:
+    run = run_configured_mission(tmp_path, CONFIG, seed=11, speed=SPEED)
+    assert_succeeded(run)
+    series = load_series(run["out"] / "bag")
+    grasping = next(time for time, phase, _ in series.phases if phase == "GRASPING")
+    before = series.finger_force[series.finger_force_time < grasping]  # ground-truth contacts [N]
+    assert len(before) > 0 and not np.any(before > 0.0), np.max(before, initial=0.0)
