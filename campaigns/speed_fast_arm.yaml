@@ -4,8 +4,8 @@
 # 0.6 times the time over the object it has at 0.25 m/s; with the default arm the wrist's reference
 # sat at its speed limit through a quarter of the positioning and the grasp timed out (seed 1,
 # docs/results.md, "Above the paper's speed"). The faster arm is now the default above
-# reference.grasp_design_speed (control.yaml's above_design_speed), with the grip's balance: this
-# campaign keeps the paper's even grip. 40 missions, some 40 minutes with 2 workers on 2 cores.
+# reference.grasp_design_speed (control.yaml's above_design_speed), with the grip's balance and a
+# higher safety height: this campaign keeps the paper's even grip and safety height. 40 missions, some 40 minutes with 2 workers on 2 cores.
 # `scripts/iauv campaign campaigns/speed_fast_arm.yaml`
 name: speed_fast_arm
 grid:
@@ -16,4 +16,4 @@ grid:
 config:
   parameters:
     control:
-      above_design_speed: {joint_bandwidth: 2.0, max_joint_speed: 1.9, balance_floor: 1.0}
+      above_design_speed: {joint_bandwidth: 2.0, max_joint_speed: 1.9, balance_floor: 1.0, safety_height: 0.05}

@@ -1,8 +1,8 @@
 # campaigns/speed_fast_arm.yaml's 40 missions at 0.40 m/s with the grip's balance on (gripper.balance_floor
 # 0.65, docs/results.md, "The grip's balance"): with the faster arm alone the hand aligned in time and
-# the failures were grasps slipping in the lift (4 of its first 12 runs). Now the default above
-# reference.grasp_design_speed (control.yaml's above_design_speed), which this spec names so that its
-# report stays reproducible. 40 missions, some 40 minutes with 2 workers on 2 cores.
+# the failures were grasps slipping in the lift (4 of its first 12 runs). The default above
+# reference.grasp_design_speed (control.yaml's above_design_speed) is this with a higher safety
+# height; the spec names its settings so that its report stays reproducible. 40 missions, some 40 minutes with 2 workers on 2 cores.
 # `scripts/iauv campaign campaigns/speed_fast_arm_balanced.yaml`
 name: speed_fast_arm_balanced
 grid:
@@ -13,4 +13,4 @@ grid:
 config:
   parameters:
     control:
-      above_design_speed: {joint_bandwidth: 2.0, max_joint_speed: 1.9, balance_floor: 0.65}
+      above_design_speed: {joint_bandwidth: 2.0, max_joint_speed: 1.9, balance_floor: 0.65, safety_height: 0.05}

@@ -1,6 +1,7 @@
 """iauv_control.config: the settings the controllers' schema derives. The grasp's durations keep the
 paper's speeds exactly as they were and shrink above the speed they are laid out for; the arm and the
-grip take above_design_speed's settings there."""
+grip take above_design_speed's settings there, whose safety height keeps the open fingers clear of the
+object while the hand comes over it."""
 
 from __future__ import annotations
 
@@ -11,7 +12,11 @@ import pytest
 from iauv_common.parameter_files import package_defaults
 from iauv_common.validation import ConfigurationError
 
-from tests.support.configuration import control
+from iauv_control.finger_kinematics import fingertip_position
+from iauv_control.grasp_targets import grasp_geometry, raised
+from iauv_perception.grasp_planner import plan_grasp
+from iauv_perception.surfaces import cylinder
+from tests.support.configuration import control, object_model, planner, robot_model, sequencer
 
 
 @pytest.mark.parametrize("speed", [0.1, 0.2, 0.25])
@@ -75,11 +80,44 @@ def test_up_to_the_design_speed_the_arm_and_the_grip_keep_their_own_settings(spe
 @pytest.mark.parametrize("speed", [0.3, 0.4, 0.5])
 def test_above_the_design_speed_the_arm_is_faster_and_the_grip_balanced(speed: float) -> None:
     shipped = package_defaults("iauv_control", "control")
-    faster = {"joint_bandwidth": 2.0, "max_joint_speed": 1.9, "balance_floor": 0.65}
+    faster = {"joint_bandwidth": 2.0, "max_joint_speed": 1.9, "balance_floor": 0.65, "safety_height": 0.09}
     p = control(reference={"cruise_speed": speed}, above_design_speed=faster)
     assert (p.arm.joint_bandwidth, p.arm.max_joint_speed, p.gripper.balance_floor) == (2.0, 1.9, 0.65)
     assert p.arm.joint_gains().bandwidth == 2.0 and p.arm.clik_gains().max_joint_speed == 1.9
+    assert p.arm.motion().safety_height == 0.09
     # nothing else moves
-    assert p.arm.model_dump() == shipped["arm"] | {"joint_bandwidth": 2.0, "max_joint_speed": 1.9}
+    arm = {"joint_bandwidth": 2.0, "max_joint_speed": 1.9, "safety_height": 0.09}
+    assert p.arm.model_dump() == shipped["arm"] | arm
     assert p.gripper.model_dump() == shipped["gripper"] | {"balance_floor": 0.65}
     assert p.above_design_speed.model_dump() == faster
+
+
+def open_tips_over_the_top(speed: float) -> list[float]:
+    """Each open tip sphere's lowest point over the default object's top [m], the palm at its
+    positioning goal (the planned grasp raised by the safety height at `speed` [m/s]) and as far below
+    it as the sequencer still calls aligned."""
+    robot, obj, settings, c = robot_model(), object_model(), planner(), control(reference={"cruise_speed": speed})
+    initial = np.asarray(settings.initial_candidates, float).reshape(3, 3)
+    plan = plan_grasp(cylinder(obj.radius, obj.length), initial, settings)
+    grasp = grasp_geometry(plan.positions, plan.normals, robot.fingertip_radius, robot.fingers)
+    lowest_palm = raised(grasp.palm, c.arm.safety_height - sequencer().phases.aligned_height)
+    tip = np.append(fingertip_position(np.asarray(c.gripper.open, float), robot.fingers), 0.0)  # frame 7 [m]
+    over = []
+    for base in robot.fingers.base_in_palm:
+        centre = lowest_palm.act(base.act(tip))  # object frame [m]
+        assert np.hypot(centre[0], centre[1]) - robot.fingertip_radius > obj.radius + 0.02  # around it
+        over.append(float(centre[2] - robot.fingertip_radius - obj.length / 2))
+    return over
+
+
+@pytest.mark.parametrize("speed", [0.3, 0.4, 0.5])
+def test_above_the_design_speed_the_open_fingertips_pass_over_the_objects_top(speed: float) -> None:
+    """A hand catching up with the passing object sweeps over it (at the paper's safety height a finger
+    struck its side: seed 11 at 0.3 m/s, tests/e2e/test_above_the_paper_speed.py)."""
+    assert min(open_tips_over_the_top(speed)) >= 0.01
+
+
+def test_at_the_papers_speeds_the_open_fingertips_hang_below_the_objects_top() -> None:
+    """Where the paper's 0.05 m stays (the campaigns at 0.1-0.25 m/s ran with it): a hand that has not
+    caught up with the object can touch its side there."""
+    assert min(open_tips_over_the_top(0.25)) < 0.0

@@ -168,18 +168,26 @@
       # is not the default until the reliability campaign has run with it.
       balance_floor: 1.0
 
-    # Above reference.grasp_design_speed these replace arm.joint_bandwidth, arm.max_joint_speed and
-    # gripper.balance_floor (up to it every mission computes what the paper's speeds were validated
-    # with). At 0.35 m/s with the arm's own 1.5 Hz and 1.5 rad/s, 3 of 40 noisy positionings never held
-    # the alignment (the hand 1.5-6 cm off its reference as it followed the object) and 1 grasp slipped
-    # in the lift; at 0.4 m/s (seed 1) 2 Hz alone timed out in the grasp and 1.9 rad/s alone in the
-    # positioning. With both, the 2 Hz joints did not limit-cycle (the gains from the whole M(q): 0.6 cm
-    # rms once COMPLETED), and the balance held the grasps that slipped with the paper's even grip
-    # (docs/results.md, "Above the paper's speed").
+    # Above reference.grasp_design_speed these replace arm.joint_bandwidth, arm.max_joint_speed,
+    # arm.safety_height and gripper.balance_floor (up to it every mission computes what the paper's
+    # speeds were validated with). At 0.35 m/s with the arm's own 1.5 Hz and 1.5 rad/s, 3 of 40 noisy
+    # positionings never held the alignment (the hand 1.5-6 cm off its reference as it followed the
+    # object) and 1 grasp slipped in the lift; at 0.4 m/s (seed 1) 2 Hz alone timed out in the grasp
+    # and 1.9 rad/s alone in the positioning. With both, the 2 Hz joints did not limit-cycle (the gains
+    # from the whole M(q): 0.6 cm rms once COMPLETED), and the balance held the grasps that slipped with
+    # the paper's even grip (docs/results.md, "Above the paper's speed").
     above_design_speed:
       joint_bandwidth: 2.0        # [Hz]
       max_joint_speed: 1.9        # [rad/s]
       balance_floor: 0.65
+      # The open fingertips hang 8 cm below the palm, 6.4 cm from its axis: at arm.safety_height's 0.05 m
+      # their spheres reach 0.75 cm below the object's top, and a hand coming over the passing object a
+      # few cm behind it swept a finger into its side (0.3 m/s seed 11: 45 N for one sample; 0.4 m/s
+      # seed 23: the object set spinning about its axis at 4.6 rad/s, the grasp timed out). 0.09 m
+      # leaves them 3.25 cm over the top: the 2 cm the palm may hang below its goal when the sequencer
+      # calls it aligned (phases.aligned_height), and 1.25 cm more (tests/control/test_config.py::
+      # test_above_the_design_speed_the_open_fingertips_pass_over_the_objects_top).
+      safety_height: 0.09         # [m]
 
     # The object's pose in world from the camera's estimates (iauv_control.object_track): a Kalman
     # filter on a constant (the object rests on the floor until grasped) with a little process noise.

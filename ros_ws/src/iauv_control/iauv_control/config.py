@@ -258,6 +258,7 @@ class AboveDesignSpeed(Schema):
     joint_bandwidth: float = field("replaces arm.joint_bandwidth", "Hz", gt=0.0)
     max_joint_speed: float = field("replaces arm.max_joint_speed", "rad/s", gt=0.0)
     balance_floor: float = field("replaces gripper.balance_floor", ge=0.0, le=1.0)
+    safety_height: float = field("replaces arm.safety_height", "m", ge=0.0)
 
 
 class Tracking(Schema):
@@ -288,13 +289,13 @@ class ControlParameters(Schema):
     @classmethod
     def _above_design_speed(cls, data: Any) -> Any:
         """Above reference.grasp_design_speed, arm and gripper carry above_design_speed's values (an
-        incomplete tree is left to the fields' own validation to report)."""
+        incomplete or mistyped tree is left to the fields' own validation to report)."""
         try:
             reference, arm, gripper, faster = (data[k] for k in ("reference", "arm", "gripper", "above_design_speed"))
             if not reference["cruise_speed"] > reference["grasp_design_speed"]:
                 return data
-            arm = {**arm, "joint_bandwidth": faster["joint_bandwidth"], "max_joint_speed": faster["max_joint_speed"]}
-            gripper = {**gripper, "balance_floor": faster["balance_floor"]}
+            arm = arm | {k: faster[k] for k in ("joint_bandwidth", "max_joint_speed", "safety_height")}
+            gripper = gripper | {"balance_floor": faster["balance_floor"]}
         except (KeyError, TypeError):
             return data
         return {**data, "arm": arm, "gripper": gripper}
