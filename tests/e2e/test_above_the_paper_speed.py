@@ -11,14 +11,15 @@ hand pushed the object 5 cm aside and let go of it on the floor.
 At 0.35 m/s, with the joint gains from each joint's own inertia (arm.joint_gain_inertia diagonal), the
 hand aligned over the object only after 3.96 s of positioning, the wrist's reference at its speed
 limit in 18% of those ticks, and the grasp slipped in the lift; with the gains from the whole M(q) it
-aligns after 3.37 s, never at the limit. Above the design speed the arm now runs at 2 Hz and 1.9 rad/s
-with the grip balanced (control.yaml's above_design_speed): it aligns after about 3 s.
+aligns after 3.37 s, never at the limit. Above the design speed the arm now runs at 2 Hz and 1.9 rad/s,
+the grip balanced and the palm coming over the object 0.09 m above its grasp pose instead of 0.05 m
+(control.yaml's above_design_speed): it aligns after about 3 s.
 
 Two failures of the 40-seed campaigns with the arm's own 1.5 Hz and 1.5 rad/s, each now a test: at
 0.35 m/s seed 10 the hand followed the object 1.5-6 cm off its reference and the positioning timed
 out; at 0.30 m/s seed 11 the hand came over the passing object 4-7 cm behind it, and an open finger,
-its tip below the object's top, slid along its side and struck it at 45 N for one sample, past the
-20 N limit, 1 s before the grasp.
+its tip below the object's top (at the 0.05 m safety height), slid along its side and struck it at
+45 N for one sample, past the 20 N limit, 1 s before the grasp.
 """
 
 from __future__ import annotations
