@@ -13,10 +13,9 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.validation import ConfigurationError
 
 from iauv_control.finger_kinematics import fingertip_position
-from iauv_control.grasp_targets import grasp_geometry, raised
-from iauv_perception.grasp_planner import plan_grasp
-from iauv_perception.surfaces import cylinder
-from tests.support.configuration import control, object_model, planner, robot_model, sequencer
+from iauv_control.grasp_targets import raised
+from tests.support.configuration import control, object_model, robot_model, sequencer
+from tests.support.rehearsal import default_grasp
 
 
 @pytest.mark.parametrize("speed", [0.1, 0.2, 0.25])
@@ -96,10 +95,8 @@ def open_tips_over_the_top(speed: float) -> list[float]:
     """Each open tip sphere's lowest point over the default object's top [m], the palm at its
     positioning goal (the planned grasp raised by the safety height at `speed` [m/s]) and as far below
     it as the sequencer still calls aligned."""
-    robot, obj, settings, c = robot_model(), object_model(), planner(), control(reference={"cruise_speed": speed})
-    initial = np.asarray(settings.initial_candidates, float).reshape(3, 3)
-    plan = plan_grasp(cylinder(obj.radius, obj.length), initial, settings)
-    grasp = grasp_geometry(plan.positions, plan.normals, robot.fingertip_radius, robot.fingers)
+    robot, obj, c = robot_model(), object_model(), control(reference={"cruise_speed": speed})
+    grasp = default_grasp(robot)
     lowest_palm = raised(grasp.palm, c.arm.safety_height - sequencer().phases.aligned_height)
     tip = np.append(fingertip_position(np.asarray(c.gripper.open, float), robot.fingers), 0.0)  # frame 7 [m]
     over = []

@@ -14,11 +14,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 from iauv_common.contract import ENDED_PHASES, Phase
+from iauv_common.robot_model import RobotModel
 from iauv_mission.phases import Observation, PhaseMachine, hand_measures
 
 from iauv_control.arm_reference import ArmReference
 from iauv_control.clik import Clik
-from iauv_control.grasp_targets import grasp_geometry
+from iauv_control.grasp_targets import GraspGeometry, grasp_geometry
 from iauv_control.palm_correction import PalmCorrection
 from iauv_control.trajectory import SpeedProfile
 from iauv_perception.grasp_planner import plan_grasp
@@ -47,6 +48,16 @@ def in_view(camera: pin.SE3, point: np.ndarray, horizontal_fov: float, aspect: f
     return abs(p[0] / p[2]) <= half_w and abs(p[1] / p[2]) <= half_w * aspect
 
 
+def default_grasp(robot: RobotModel) -> GraspGeometry:
+    """The planner's grasp of the default object from its initial candidates, as fingertip and palm
+    poses for `robot` (object frame)."""
+    obj, settings = object_model(), planner()
+    plan = plan_grasp(
+        cylinder(obj.radius, obj.length), np.asarray(settings.initial_candidates, float).reshape(3, 3), settings
+    )
+    return grasp_geometry(plan.positions, plan.normals, robot.fingertip_radius, robot.fingers)
+
+
 def rehearse(
     speed: float,
     arm_overrides: dict | None = None,
@@ -66,11 +77,7 @@ def rehearse(
     motion = config.arm.motion()
     correction = PalmCorrection(config.arm.palm_correction(), period)
     reference = ArmReference(robot, Clik(robot, config.arm.clik_gains(), "palm"), motion, period, correction)
-    obj = object_model()
-    surface = cylinder(obj.radius, obj.length)
-    settings = planner()
-    plan = plan_grasp(surface, np.asarray(settings.initial_candidates, float).reshape(3, 3), settings)
-    grasp = grasp_geometry(plan.positions, plan.normals, robot.fingertip_radius, robot.fingers)
+    grasp = default_grasp(robot)
     machine = PhaseMachine(sequencer(phases=phase_overrides or {}).phases)
     profile = SpeedProfile(speed, config.reference.acceleration_time, config.reference.jerk_fraction)
     world_from_object = pin.SE3(np.eye(3), np.array([object_xy[0], object_xy[1], object_z]))
