@@ -1,6 +1,7 @@
 # The highest cruise speed at which the task works (issue 15, target 2): from the paper's 0.25 m/s upwards
 # in 0.05 m/s steps, 40 noisy seeds each: 240 missions, some 3.5 hours with 2 workers on 2 cores.
-# docs/results.md ("Above the paper's speed") has the first sweep: seeds 1 and 2, 0.3 to 0.5 m/s.
+# `--only speed=V` runs one speed's 40; docs/results.md ("Above the paper's speed") has each speed's figures,
+# with the commit each ran at.
 # `scripts/iauv campaign campaigns/speed.yaml`
 name: speed
 grid:

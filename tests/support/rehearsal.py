@@ -69,16 +69,20 @@ def rehearse(
     period: float = 0.01,
     max_range: float = 1.7,
 ) -> Rehearsal:
-    config = control(arm=arm_overrides or {})
+    # The settings a mission at this speed runs: above reference.grasp_design_speed the grasp's durations
+    # shrink and the arm and the grip take control.yaml's above_design_speed values.
+    cruise = {"cruise_speed": speed}
+    config = control(reference=cruise, arm=arm_overrides or {})
+    scale = config.reference.grasp_time_scale()
     if grip_delay is None:  # the fingers close from close_delay for close_time, then squeeze
         g = config.gripper
-        grip_delay = g.close_delay + g.close_time + g.squeeze_time
+        grip_delay = (g.close_delay + g.close_time + g.squeeze_time) * scale
     robot = robot_model()
-    motion = config.arm.motion()
+    motion = config.arm.motion(scale)
     correction = PalmCorrection(config.arm.palm_correction(), period)
     reference = ArmReference(robot, Clik(robot, config.arm.clik_gains(), "palm"), motion, period, correction)
     grasp = default_grasp(robot)
-    machine = PhaseMachine(sequencer(phases=phase_overrides or {}).phases)
+    machine = PhaseMachine(sequencer(reference=cruise, phases=phase_overrides or {}).phases)
     profile = SpeedProfile(speed, config.reference.acceleration_time, config.reference.jerk_fraction)
     world_from_object = pin.SE3(np.eye(3), np.array([object_xy[0], object_xy[1], object_z]))
     q = robot.configuration({f"arm_joint_{k + 1}": v for k, v in enumerate(motion.rest)})
