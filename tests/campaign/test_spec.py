@@ -16,7 +16,7 @@ from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.spec import expand, load_spec, select_runs
 from iauv_tools.environment import REPO
-from tests.support.configuration import object_model
+from tests.support.configuration import control, object_model
 
 DEFAULTS = package_defaults("iauv_sim", "scenario") | package_defaults("iauv_sim", "iauv")
 PAPER = {"name": "paper", "grid": {"speed": [0.1, 0.2, 0.25], "sensors": ["ideal", "noisy"], "seed": [1, 2, 3, 4]}}
@@ -181,6 +181,20 @@ def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_
     assert settings.get("balance_floor", 1.0) == 1.0
     settings["balance_floor"] = 0.65
     assert balanced["config"] == expected
+
+
+def test_the_2hz_perception_campaign_runs_the_balanced_campaigns_missions_with_faster_joints_only() -> None:
+    """campaigns/perception_balanced_2hz.yaml is perception_balanced.yaml with the joint PIDs at 2 Hz."""
+    balanced, faster = (
+        yaml.safe_load((REPO / "campaigns" / n).read_text())
+        for n in ("perception_balanced.yaml", "perception_balanced_2hz.yaml")
+    )
+    assert faster["grid"] == balanced["grid"] and faster["draws"] == balanced["draws"]
+    expected = copy.deepcopy(balanced["config"])
+    assert "arm" not in expected["parameters"]["control"]
+    expected["parameters"]["control"]["arm"] = {"joint_bandwidth": 2.0}
+    assert faster["config"] == expected
+    assert control().arm.joint_bandwidth == 1.5  # the default it departs from
 
 
 def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_markers_and_camera_only() -> None:
