@@ -1,7 +1,7 @@
 # Harder perception (issue 15, target 4) with the grip's balance on and the arm's joint PIDs at 2 Hz
 # (arm.joint_bandwidth 2.0 instead of 1.5; the gains from the whole M(q), the default since fdcc5f0):
 # the same 40 missions as campaigns/perception_balanced.yaml. With the gains from M(q) at 1.5 Hz the
-# flange lagged its reference 3-4 cm while the hand descended onto a turned object and some grasps closed
+# flange lagged its reference 3-5 cm while the hand descended onto a turned object and some grasps closed
 # off its axis (docs/results.md, "The grip's balance"). 40 missions, some 35 minutes with 2 workers on
 # 2 cores.
 # `scripts/iauv campaign campaigns/perception_balanced_2hz.yaml`
