@@ -18,8 +18,9 @@ import sys
 import threading
 
 import rclpy
+from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.qos import RELIABLE
-from iauv_common.ros.spinning import FLUSH_TIMEOUT, run_node
+from iauv_common.ros.spinning import FLUSH_TIMEOUT, init_node_process, run_node
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -52,7 +53,10 @@ class BurstPublisher(Node):
 
 
 def count() -> None:
-    rclpy.init()
+    # Spun as the stack's nodes are (bounded waits, their own signal handlers). With rclpy.spin, whose
+    # wait nothing wakes once the publisher has gone, the reader did not exit within 30 s of its SIGINT
+    # in a fresh-clone run beside a campaign (nor print its count).
+    init_node_process()
     node = rclpy.create_node("burst_reader")
     received = []
 
@@ -65,8 +69,10 @@ def count() -> None:
 
     primed = threading.Event()
     node.create_subscription(JointState, TOPIC, take, QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+    executor = LeanExecutor()
+    executor.add_node(node)
     with contextlib.suppress(KeyboardInterrupt, ExternalShutdownException):
-        rclpy.spin(node)
+        executor.spin()
     print(f"received {len(received)}", flush=True)
 
 
