@@ -75,8 +75,8 @@ def rehearse(
     config = control(reference=cruise, arm=arm_overrides or {})
     scale = config.reference.grasp_time_scale()
     if grip_delay is None:  # the fingers close from close_delay for close_time, then squeeze
-        g = config.gripper
-        grip_delay = (g.close_delay + g.close_time + g.squeeze_time) * scale
+        g = config.gripper.motion(scale)
+        grip_delay = g.close_delay + g.close_time + g.squeeze_time
     robot = robot_model()
     motion = config.arm.motion(scale)
     correction = PalmCorrection(config.arm.palm_correction(), period)
