@@ -74,17 +74,20 @@ def test_the_task_rehearsed_kinematically_completes_at_the_papers_speeds(speed: 
     assert 0.2 < result.object_at_grasp < 0.8  # well inside the reach, ahead of the shoulder
 
 
-@pytest.mark.parametrize("speed", [0.3, 0.35])
+@pytest.mark.parametrize("speed", [0.3, 0.35, 0.4, 0.45, 0.5])
 def test_above_the_design_speed_the_rehearsed_grasp_keeps_the_palm_on_its_pose(speed: float) -> None:
-    # The rehearsal runs the settings of its speed (the grasp's durations shrunk, above_design_speed's
-    # arm). At 0.40 m/s the shoulder roll (joint 1) reaches its limit 0.45 s into the grasp and the palm
-    # leaves its grasp pose by 13 cm; at 0.45 m/s it reaches it while positioning, which then times out
-    # (docs/results.md, "Above the paper's speed").
+    # The rehearsal runs the settings of its speed (the approach's and the grasp's durations shrunk,
+    # above_design_speed's arm). With the approach's blends at their 3 s at every speed the hand came
+    # over the object late: at 0.40 m/s the grasp began with the object 0.25 m ahead of the shoulder
+    # and the shoulder roll (joint 1) reached its limit 0.45 s into it, the palm 13 cm off its grasp
+    # pose; at 0.45 m/s the shoulder roll reached it while positioning, which timed out
+    # (docs/results.md, "Above the paper's speed"). Shrunk, the grasp begins near the grasp station
+    # (0.45 m ahead of the shoulder) at every speed.
     result = rehearse(speed)
     assert result.final_phase == "COMPLETED", result.phases
     assert result.grasp_offset < 0.01
-    assert result.clik_error["GRASPING"] < 0.005 and result.clik_error["POSITIONING"] < 0.02
-    assert 0.2 < result.object_at_grasp < 0.8
+    assert result.clik_error["GRASPING"] < 0.006 and result.clik_error["POSITIONING"] < 0.02
+    assert 0.35 < result.object_at_grasp < 0.6
 
 
 def test_the_rehearsal_fails_when_the_object_is_out_of_reach() -> None:

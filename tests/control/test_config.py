@@ -40,13 +40,16 @@ def _same(a: object, b: object) -> bool:
 
 @pytest.mark.parametrize("speed", [0.3, 0.4, 0.5])
 def test_faster_the_grasp_lasts_as_far_as_it_does_at_the_design_speed(speed: float) -> None:
-    """The vehicle's travel during the descent, the closing and the squeeze is the design speed's."""
+    """The vehicle's travel during the approach's shortest blends, the descent, the closing and the
+    squeeze is the design speed's."""
     p = control(reference={"cruise_speed": speed})
     scale = p.reference.grasp_time_scale()
     assert scale == pytest.approx(0.25 / speed)
     arm, arm_nominal = p.arm.motion(scale), p.arm.motion()
     gripper, gripper_nominal = p.gripper.motion(scale), p.gripper.motion()
     for shortened, nominal in [
+        (arm.tracking_time, arm_nominal.tracking_time),
+        (arm.positioning_time, arm_nominal.positioning_time),
         (arm.descend_time, arm_nominal.descend_time),
         (gripper.close_delay, gripper_nominal.close_delay),
         (gripper.close_time, gripper_nominal.close_time),
@@ -54,11 +57,7 @@ def test_faster_the_grasp_lasts_as_far_as_it_does_at_the_design_speed(speed: flo
     ]:
         assert speed * shortened == pytest.approx(0.25 * nominal)  # metres travelled [m]
     # what does not belong to the grasp stays: the lift, the carry, the opening after an abort
-    assert (arm.lift_time, arm.carry_time, arm.positioning_time) == (
-        arm_nominal.lift_time,
-        arm_nominal.carry_time,
-        arm_nominal.positioning_time,
-    )
+    assert (arm.lift_time, arm.carry_time) == (arm_nominal.lift_time, arm_nominal.carry_time)
     assert gripper.open_time == gripper_nominal.open_time
 
 

@@ -20,6 +20,11 @@ Two failures of the 40-seed campaigns with the arm's own 1.5 Hz and 1.5 rad/s, e
 out; at 0.30 m/s seed 11 the hand came over the passing object 4-7 cm behind it, and an open finger,
 its tip below the object's top (at the 0.05 m safety height), slid along its side and struck it at
 45 N for one sample, past the 20 N limit, 1 s before the grasp.
+
+At 0.45 m/s seed 7 (a failure of the 40-seed campaign at c9891a3) the approach's blends took their 3 s
+as at 0.25 m/s: the object passed the grasp station 2.1 s into the positioning, the hand followed it
+past the shoulder, and the shoulder roll (joint 1) stopped at its 3.05 rad limit 3 s into the
+positioning, which timed out. The approach's durations now shrink with the speed as the grasp's do.
 """
 
 from __future__ import annotations
@@ -75,3 +80,14 @@ def test_at_0_30_m_s_seed_11_no_finger_touches_the_object_before_the_grasp(tmp_p
     grasping = next(time for time, phase, _ in series.phases if phase == "GRASPING")
     before = series.finger_force[series.finger_force_time < grasping]  # ground-truth contacts [N]
     assert len(before) > 0 and not np.any(before > 0.0), np.max(before, initial=0.0)
+
+
+def test_at_0_45_m_s_seed_7_the_hand_arrives_in_time_and_the_shoulder_roll_keeps_off_its_limit(tmp_path: Path) -> None:
+    run = run_configured_mission(tmp_path, CONFIG, seed=7, speed=0.45)
+    assert_succeeded(run)
+    positioning = phase_start(run["transitions"], "GRASPING") - phase_start(run["transitions"], "POSITIONING")
+    assert positioning < 3.0, positioning  # never shorter than the 3 s blend before; 2.5 s measured
+    series = load_series(run["out"] / "bag")
+    after = series.joint_time >= next(time for time, phase, _ in series.phases if phase == "POSITIONING")
+    shoulder_roll = series.joint_positions[after, series.joint_names.index("arm_joint_1")]
+    assert np.max(np.abs(shoulder_roll)) < 2.8, np.max(np.abs(shoulder_roll))  # limit 3.05 rad; 2.22 measured

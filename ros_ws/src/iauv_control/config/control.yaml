@@ -61,7 +61,11 @@
       # the 2.8 s grasp instead of 0.65 m at 0.25, the lift began with the object 0.43 m behind the
       # shoulder instead of 0.2 m, and the wrist turning there to follow it (joints 5 and 7 by 0.8 and
       # 1 rad in 0.8 s) twisted the object out of the hand: 6 slips in 40 missions. Faster than this
-      # speed they shrink in proportion (docs/results.md, "Above the paper's speed").
+      # speed they shrink in proportion (docs/results.md, "Above the paper's speed"), and so do the
+      # approach's (arm.tracking_time, and arm.positioning_time, the shortest positioning): with 3 s at
+      # 0.45 m/s the object passed the grasp station 2.1 s into the positioning, the hand arrived over
+      # it 0.4 m behind the station, beside the shoulder, and the arm, stretched through its shoulder
+      # and elbow singularities (joints 2 and 4 at 0), turned the shoulder roll into its limit.
       grasp_design_speed: 0.25    # [m/s]
 
     arm:

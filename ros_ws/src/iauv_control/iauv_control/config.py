@@ -94,16 +94,18 @@ class Reference(Schema):
     path_offset_limit: float = field("the largest sideways move of the path (0: never)", "m", ge=0.0)
     path_offset_time_constant: float = field("of the path's sideways move", "s", gt=0.0)
     grasp_design_speed: float = field(
-        "the fastest cruise speed the grasp's durations are laid out for (faster, they shrink in proportion)",
+        "the fastest cruise speed the approach's and the grasp's durations are laid out for (faster, they"
+        " shrink in proportion)",
         "m/s",
         gt=0.0,
     )
 
     def grasp_time_scale(self) -> float:
-        """What the grasp's durations (the descent, and the fingers' delay, closing and squeeze) are
-        multiplied by at the cruise speed: 1 up to grasp_design_speed, above it design / cruise, so that
-        the vehicle travels no further during the grasp than at the design speed and the lift starts
-        where the arm still has the reach to follow the object [-]."""
+        """What the grasp's durations (the approach's shortest blends, the descent, and the fingers'
+        delay, closing and squeeze) are multiplied by at the cruise speed: 1 up to grasp_design_speed,
+        above it design / cruise, so that the vehicle travels no further during each than at the design
+        speed: the hand arrives over the object at the grasp station and the lift starts where the arm
+        still has the reach to follow the object [-]."""
         return min(1.0, self.grasp_design_speed / self.cruise_speed)
 
     def path_offset(self) -> PathOffsetSettings:
@@ -149,14 +151,15 @@ class Arm(Schema):
     watch_position: Vector3 = field("palm in base_link while tracking (y mirrored to the object's side)", "m")
 
     def motion(self, grasp_time_scale: float = 1.0) -> ArmMotion:
-        """ArmMotion, the descent's duration multiplied by `grasp_time_scale` (Reference.grasp_time_scale)."""
+        """ArmMotion, the tracking's and the shortest positioning's blends and the descent's multiplied
+        by `grasp_time_scale` (Reference.grasp_time_scale)."""
         return ArmMotion(
             rest=np.asarray(self.rest, float),
             watch_position=np.asarray(self.watch_position, float),
             carry_position=np.asarray(self.carry_position, float),
             grasp_station=self.grasp_station,
-            tracking_time=self.tracking_time,
-            positioning_time=self.positioning_time,
+            tracking_time=self.tracking_time * grasp_time_scale,
+            positioning_time=self.positioning_time * grasp_time_scale,
             descend_time=self.descend_time * grasp_time_scale,
             lift_time=self.lift_time,
             carry_time=self.carry_time,
