@@ -16,7 +16,7 @@ from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.spec import expand, load_spec, select_runs
 from iauv_tools.environment import REPO
-from tests.support.configuration import control, object_model
+from tests.support.configuration import control, object_model, simulator
 
 DEFAULTS = package_defaults("iauv_sim", "scenario") | package_defaults("iauv_sim", "iauv")
 PAPER = {"name": "paper", "grid": {"speed": [0.1, 0.2, 0.25], "sensors": ["ideal", "noisy"], "seed": [1, 2, 3, 4]}}
@@ -217,3 +217,21 @@ def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_mark
         else:
             assert np.hypot(p[0], p[1]) == pytest.approx(radius, rel=1e-5)
             assert abs(p[2]) + disk <= half_length
+
+
+def test_the_sharper_eyes_campaign_runs_the_spread_eyes_campaigns_missions_with_more_pixels_only() -> None:
+    """campaigns/eyes_spread_1280x960.yaml is eyes_spread.yaml with the camera's 1280 x 960 pixels (the
+    same field of view) and the free-space check's bag rate for its four times larger images."""
+    spread, sharp = (
+        yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in ("eyes_spread.yaml", "eyes_spread_1280x960.yaml")
+    )
+    assert sharp["grid"] == spread["grid"] and "draws" not in spread and "draws" not in sharp
+    expected = copy.deepcopy(spread["config"])
+    camera = expected["parameters"]["simulator"]["sensors"]["camera"]
+    default = simulator().sensors.camera
+    assert (default.width, default.height) == (640, 480)
+    camera |= {"width": 1280, "height": 960}
+    image_rate = 1280 * 960 * 3 * default.rate / 1e6  # [MB per s of sim time]
+    assert image_rate <= sharp["config"]["mission"]["bag_rate"] <= 1.1 * image_rate  # the images are most of it
+    expected["mission"] = sharp["config"]["mission"]
+    assert sharp["config"] == expected

@@ -28,12 +28,18 @@ def scene(obj: ObjectModel, camera_pose: np.ndarray, object_pose: np.ndarray) ->
     return Scene(camera_pose, -0.03, object_pose, obj.radius, 0.5 * obj.length, [], 0.005, 0.0075)
 
 
-def camera_poses(rng: np.random.Generator, count: int) -> list[np.ndarray]:
-    """Views of the tracking and positioning phases: 0.25-0.8 m away, from 20-80 degrees of elevation."""
+def camera_poses(
+    rng: np.random.Generator,
+    count: int,
+    distances: tuple[float, float] = (0.25, 0.8),
+    elevations: tuple[float, float] = (20.0, 80.0),
+) -> list[np.ndarray]:
+    """Views looking at the object from `distances` [m] and `elevations` [deg] above its horizontal
+    plane; by default those of the tracking and positioning phases: 0.25-0.8 m away, from 20-80 degrees."""
     poses = []
     for _ in range(count):
-        distance = rng.uniform(0.25, 0.8)
-        elevation, azimuth = np.radians(rng.uniform(20.0, 80.0)), rng.uniform(-np.pi, np.pi)
+        distance = rng.uniform(*distances)
+        elevation, azimuth = np.radians(rng.uniform(*elevations)), rng.uniform(-np.pi, np.pi)
         eye = distance * np.array(
             [np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)]
         )
