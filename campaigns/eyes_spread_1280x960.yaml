@@ -4,8 +4,8 @@
 # On renders 1.6-2.1 m away, as far as a mission's estimates come from, the median error of an estimate is
 # 3.3 mm against 26 mm with the default markers and camera (tests/perception/test_pose_on_rendered_images.py).
 # An image is four times the bytes (3.7 MB), so a bag holds about 38 MB per second of sim time (seed 1:
-# 916 MB over 24.1 s), and rendering and finding the markers take about four times as long. 40 missions,
-# some 40 minutes with 2 workers on 2 cores.
+# 916 MB over 24.1 s); rendering a frame took 5.6 times the CPU and finding its pose twice (docs/results.md,
+# "Better eyes"). 40 missions, 50 minutes with 2 workers on 2 cores beside the test suite.
 # `scripts/iauv campaign campaigns/eyes_spread_1280x960.yaml`
 name: eyes_spread_1280x960
 grid:
