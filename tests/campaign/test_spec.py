@@ -183,18 +183,28 @@ def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_
     assert balanced["config"] == expected
 
 
-def test_the_2hz_perception_campaign_runs_the_balanced_campaigns_missions_with_faster_joints_only() -> None:
-    """campaigns/perception_balanced_2hz.yaml is perception_balanced.yaml with the joint PIDs at 2 Hz."""
-    balanced, faster = (
-        yaml.safe_load((REPO / "campaigns" / n).read_text())
-        for n in ("perception_balanced.yaml", "perception_balanced_2hz.yaml")
-    )
-    assert faster["grid"] == balanced["grid"] and faster["draws"] == balanced["draws"]
-    expected = copy.deepcopy(balanced["config"])
-    assert "arm" not in expected["parameters"]["control"]
-    expected["parameters"]["control"]["arm"] = {"joint_bandwidth": 2.0}
+@pytest.mark.parametrize(
+    ("plain_spec", "faster_spec"),
+    [
+        ("perception.yaml", "perception_balanced_2hz.yaml"),
+        ("reliability.yaml", "reliability_balanced_2hz.yaml"),
+        ("latency.yaml", "latency_balanced_2hz.yaml"),
+    ],
+)
+def test_a_2hz_campaign_runs_its_plain_campaigns_missions_with_the_balance_and_faster_joints_only(
+    plain_spec: str, faster_spec: str
+) -> None:
+    """Each *_balanced_2hz.yaml copies its plain campaign's runs with the settings that meet target 4:
+    the grip's balance (floor 0.65) and the joint PIDs at 2 Hz, the only difference."""
+    plain, faster = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in (plain_spec, faster_spec))
+    assert faster["grid"] == plain["grid"] and faster.get("draws") == plain.get("draws")
+    expected = copy.deepcopy(plain.get("config", {}))
+    settings = expected.setdefault("parameters", {}).setdefault("control", {})
+    assert "gripper" not in settings and "arm" not in settings
+    settings["gripper"] = {"balance_floor": 0.65}
+    settings["arm"] = {"joint_bandwidth": 2.0}
     assert faster["config"] == expected
-    assert control().arm.joint_bandwidth == 1.5  # the default it departs from
+    assert control().arm.joint_bandwidth == 1.5 and control().gripper.balance_floor == 1.0  # the defaults
 
 
 def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_markers_and_camera_only() -> None:
