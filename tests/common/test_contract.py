@@ -29,7 +29,7 @@ def test_the_joint_and_frame_names_are_those_of_the_robots_description() -> None
     tree = ElementTree.fromstring(robot_description())
     movable = [j.get("name") for j in tree.iter("joint") if j.get("type") != "fixed"]
     assert sorted(movable) == sorted(contract.ACTUATED_JOINTS)
-    links = {link.get("name") for link in tree.iter("link")}
+    links = {link.get("name") for link in tree.findall("link")}
     for frame in (
         contract.BASE_LINK,
         contract.ARM_BASE,

@@ -1,5 +1,6 @@
 """The vehicle controller in the real simulator (ideal sensors, through the navigation filter): it holds
-its pose for 30 s against a constant 0.1 m/s current."""
+its pose for 30 s against a constant 0.1 m/s current, and with the arm's weight countered it starts
+level."""
 
 from __future__ import annotations
 
@@ -49,3 +50,25 @@ def test_the_vehicle_holds_its_pose_for_30_s_against_a_0_1_m_s_current() -> None
     # the start's transient: the arm's weight pitches the bow down until the integral takes it (5.3 deg)
     assert np.abs(angle_errors).max() < np.radians(6.0)
     assert np.abs(angle_errors[late]).max() < np.radians(1.0)
+
+
+def test_with_the_arms_weight_countered_the_vehicle_starts_level() -> None:
+    """vehicle.payload_feedforward through the node: the robot_description's <buoyancy> read, the arm's
+    weight in water countered at every tick from joint_states. Without it the start pitches the bow
+    down 5.3 deg (the test above); with it what remains is the thrusters' ramp from nothing."""
+    with harness() as h:
+        nodes = start_stack(h, MissionPhase.IDLE, control={"vehicle.payload_feedforward": True})
+        recorder = h.add(Recorder(h.context, {"ground_truth/odom": (Odometry, RELIABLE)}))
+        assert wait_for(lambda: nodes["simulator"].count_subscribers("/iauv/ground_truth/odom") > 0)
+        run_simulator(nodes["simulator"], 5.0, timeout=600.0)
+        wait_for(lambda: False, timeout=0.5)
+        truth = sorted(recorder.get("ground_truth/odom"), key=stamp_ns)
+    start = truth[0].pose.pose.orientation
+    q0 = pin.Quaternion(start.w, start.x, start.y, start.z).toRotationMatrix()
+    angles = []
+    for message in truth:
+        q = message.pose.pose.orientation
+        angles.append(pin.log3(q0.T @ pin.Quaternion(q.w, q.x, q.y, q.z).toRotationMatrix()))
+    print(f"max |attitude error| {np.degrees(np.abs(angles).max(axis=0))} deg over {len(truth)} ticks")
+    assert truth[-1].header.stamp.sec >= 4
+    assert np.abs(angles).max() < np.radians(1.5)

@@ -109,7 +109,7 @@ class Probe(LeanNode):
             self.observed.description_ok = f"not usable: {error}"
             return
         self.observed.description_ok = None
-        links = {link.get("name") for link in ElementTree.fromstring(message.data).iter("link")}
+        links = {link.get("name") for link in ElementTree.fromstring(message.data).findall("link")}
         self.thrusters = 0
         while contract.thruster_frame(self.thrusters) in links:
             self.thrusters += 1

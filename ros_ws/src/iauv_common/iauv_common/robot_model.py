@@ -32,6 +32,17 @@ Array = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
+class Buoyancy:
+    """What the water holds up: the fluid's density and each body's displaced volume, read off the
+    description's `<buoyancy>` element (docs/interfaces.md, "robot_description")."""
+
+    fluid_density: float  # [kg/m^3]
+    links: tuple[str, ...]
+    volumes: Array  # displaced volume of each link [m^3]
+    centres: Array  # N x 3 centre of buoyancy of each link in its link's frame [m]
+
+
+@dataclass(frozen=True)
 class FingerGeometry:
     """The planar two-phalanx finger (Table 5) and where it sits on the palm, read off the URDF."""
 
@@ -72,6 +83,11 @@ class RobotModel:
         self.flange_to_palm = self._world(ARM_FLANGE).actInv(self._world(PALM))
         self.sensor_positions = {frame: self._world(frame).translation.copy() for frame in SENSOR_FRAMES}
         self.fingers = self._finger_geometry()
+        self.buoyancy = buoyancy_of(urdf)
+        if self.buoyancy is not None:
+            for link in self.buoyancy.links:
+                if not self.model.existFrame(link):
+                    raise ValueError(f"robot_description's <buoyancy> names a link it does not have: {link}")
 
     def _forward(self, q: Array) -> None:
         """Forward kinematics of every frame at q, skipped when q is the configuration of the last call."""
@@ -145,6 +161,33 @@ class RobotModel:
         jacobian = self.arm_jacobian(q, frame)
         return float(np.sqrt(max(np.linalg.det(jacobian @ jacobian.T), 0.0)))
 
+    def payload_weight_in_water(self, q: Array, gravity: Array) -> Array:
+        """The wrench [f; m] [N, N m] that the weight and the buoyancy of everything base_link carries
+        (the arm, the hand, the fingers: every body a joint moves) exert on the vehicle, in base_link
+        about its origin, at configuration q [rad] with gravity `gravity` in base_link [m/s^2]: the
+        payload's share of the restoring forces g(eta) of eqs 9 and 34, which the paper leaves to the
+        vehicle's integral action. Static: what the arm's motion adds is not in it."""
+        if self.buoyancy is None:
+            raise ValueError("robot_description has no <buoyancy> element: the payload's buoyancy is unknown")
+        model, data = self.model, self.data
+        self._forward(q)
+        pin.centerOfMass(model, data, q, True)
+        force, moment = np.zeros(3), np.zeros(3)
+        for joint in range(1, model.njoints):
+            if model.parents[joint] == 0:  # the root of a moving subtree: its mass at its centre of mass
+                weight = data.mass[joint] * gravity
+                force += weight
+                moment += np.cross(data.oMi[joint].act(data.com[joint]), weight)  # com[j]: in joint j's frame
+        b = self.buoyancy
+        for link, volume, centre in zip(b.links, b.volumes, b.centres, strict=True):
+            frame = model.getFrameId(link)
+            if model.frames[frame].parentJoint == 0:  # carried by no joint: the vehicle's own (in eq 34's g)
+                continue
+            lift = -b.fluid_density * volume * gravity
+            force += lift
+            moment += np.cross(data.oMf[frame].act(centre), lift)
+        return np.concatenate([force, moment])
+
     # -- joint-space dynamics --------------------------------------------------------------------
     def mass_matrix(self, q: Array) -> Array:
         """M(q) of the robot on a fixed base [kg m^2] (eq 8, without the fluid)."""
@@ -159,9 +202,24 @@ class RobotModel:
 
 def fingertip_radius(urdf: str) -> float:
     """The radius of the fingertip sphere [m]: the collision sphere of the thumb's D-H frame 9."""
-    for link in ElementTree.fromstring(urdf).iter("link"):
+    for link in ElementTree.fromstring(urdf).findall("link"):  # the robot's links, not <buoyancy>'s
         if link.get("name") == distal_frame(FINGERS[0]):
             sphere = link.find("collision/geometry/sphere")
             if sphere is not None:
                 return float(sphere.get("radius"))
     raise ValueError(f"robot_description has no collision sphere on {distal_frame(FINGERS[0])} (the fingertip)")
+
+
+def buoyancy_of(urdf: str) -> Buoyancy | None:
+    """The description's `<buoyancy>` element, or None when it has none (a description of contract
+    version 1, or one from another simulator)."""
+    element = ElementTree.fromstring(urdf).find("buoyancy")
+    if element is None:
+        return None
+    links = element.findall("link")
+    return Buoyancy(
+        float(element.get("fluid_density")),
+        tuple(link.get("name") for link in links),
+        np.array([float(link.get("volume")) for link in links]),
+        np.array([[float(v) for v in link.get("centre").split()] for link in links]).reshape(-1, 3),
+    )

@@ -36,6 +36,11 @@
       kp: [1260.0, 1430.0, 1940.0, 200.0, 380.0, 300.0]
       kd: [722.0, 821.0, 1111.0, 72.0, 136.0, 109.0]
       ki: [990.0, 1120.0, 1520.0, 250.0, 480.0, 380.0]
+      # Beyond the paper: the arm's weight in water countered from the joint positions (66.5 N and 44 N m
+      # at rest, RobotModel.payload_weight_in_water). Off, the vehicle pitches 5.2 deg in the first second
+      # (seed 1, 0.25 m/s) until the integral has taken it up; on, it stays level ("The arm's weight" in
+      # docs/results.md). Off by default until the campaigns of issue 15 have run with it.
+      payload_feedforward: false
       # Anti-windup: the integral never asks for more than this generalized force [N, N m] (the arm's
       # weight in water, 57 N and 47 N m, is what it must hold, with margin).
       integral_limit: [150.0, 150.0, 150.0, 60.0, 90.0, 60.0]

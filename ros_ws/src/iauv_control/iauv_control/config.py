@@ -59,6 +59,10 @@ class Vehicle(Schema):
     )
     kd: Vector6 = field("derivative gains per DOF (eq 35)", "N s/m, N m s/rad")
     ki: Vector6 = field("integral gains per DOF (eq 35)", "N/(m s), N m/(rad s)")
+    payload_feedforward: bool = field(
+        "counter the arm's weight in water on the vehicle (from the joint positions and the description's"
+        " <buoyancy>) beside g(eta) in eq 34, instead of leaving it to the integral action"
+    )
     integral_limit: Vector6 = field("the integral never asks for more than this", "N, N m")
     output_limit: Vector6 = field("generalized force limit of each PID", "N, N m")
 

@@ -77,8 +77,14 @@ class VehicleController:
         self.allocation = allocation
         self.saturated = False
 
-    def update(self, state: VehicleState, reference: VehicleState, dt: float) -> tuple[Array, Array]:
-        """Thrusts [N] and the body wrench asked for [N, N m] (FLU) for one control period `dt` [s]."""
+    def update(
+        self, state: VehicleState, reference: VehicleState, dt: float, payload: Array | None = None
+    ) -> tuple[Array, Array]:
+        """Thrusts [N] and the body wrench asked for [N, N m] (FLU) for one control period `dt` [s].
+
+        `payload` is the wrench the arm's weight in water exerts on the vehicle [N, N m] (base_link, FLU,
+        about its origin; RobotModel.payload_weight_in_water), countered beside g(eta) in eq 34; None
+        leaves it to the integral action, as the paper does."""
         eta, nu = state.ned()
         eta_d, nu_d = reference.ned()
         jacobian = kinematic_jacobian(eta[3:])
@@ -87,6 +93,8 @@ class VehicleController:
         error_rate = kinematic_jacobian(eta_d[3:]) @ nu_d - jacobian @ nu
         tau_eta = self.pid.update(error, error_rate, dt)
         wrench_frd = jacobian.T @ tau_eta + self.restoring.g(eta[3:])
+        if payload is not None:
+            wrench_frd -= np.concatenate([FLIP @ payload[:3], FLIP @ payload[3:]])
         wrench = np.concatenate([FLIP @ wrench_frd[:3], FLIP @ wrench_frd[3:]])
         thrust, self.saturated = self.allocation.allocate(wrench)
         return thrust, wrench

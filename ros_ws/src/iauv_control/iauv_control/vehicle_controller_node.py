@@ -4,7 +4,8 @@ control/vehicle_reference: a straight path at constant depth with the paper's sp
 trapezoidal acceleration, then cruise, never stopping), started by the mission's navigation phase,
 moved sideways while the object is tracked so that it passes the object at the arm's design distance
 (iauv_control.path_offset, on the object track of iauv_control.track_observation); a safe abort ramps
-the speed down and holds. Thrust goes out stamped with its tick on
+the speed down and holds. With vehicle.payload_feedforward the arm's weight in water, from the tick's
+joint positions and the description's <buoyancy>, is countered beside g(eta). Thrust goes out stamped with its tick on
 thrusters/command_stamped (contract v2) or unstamped on thrusters/command (v1).
 """
 
@@ -15,7 +16,9 @@ import math
 import numpy as np
 from iauv_common import contract
 from iauv_common.contract import Phase
+from iauv_common.geometry import quaternion_to_matrix
 from iauv_common.parameter_files import package_defaults
+from iauv_common.robot_model import RobotModel
 from iauv_common.ros.conversions import odometry, quaternion_of, to_stamp, vector_of
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import COMMAND, RELIABLE
@@ -63,6 +66,13 @@ class VehicleControllerNode(TickedNode):
         r = self.config.reference
         return SpeedProfile(r.cruise_speed, r.acceleration_time, r.jerk_fraction)
 
+    def on_robot(self, robot: RobotModel) -> None:
+        if self.config.vehicle.payload_feedforward and robot.buoyancy is None:
+            raise ValueError(
+                "vehicle.payload_feedforward needs the <buoyancy> element of robot_description"
+                " (docs/interfaces.md): without it the arm's weight in water is unknown"
+            )
+
     def on_restart(self, keep_through: int | None) -> None:
         super().on_restart(keep_through)
         self.profile = self.new_profile()
@@ -98,6 +108,14 @@ class VehicleControllerNode(TickedNode):
             np.zeros(3),
         )
 
+    def payload_weight(self, tick: Tick, state: VehicleState) -> np.ndarray:
+        """The arm's weight in water on the vehicle at the tick's joint positions and estimated attitude
+        [N, N m] (base_link)."""
+        joints = tick.joints
+        q = self.robot.configuration(dict(zip(joints.name, joints.position, strict=True)))
+        gravity = quaternion_to_matrix(state.orientation).T @ np.array([0.0, 0.0, -self.config.vehicle.gravity])
+        return self.robot.payload_weight_in_water(q, gravity)
+
     def answer(self, tick: Tick) -> None:
         if tick.odometry is None:
             return
@@ -111,7 +129,9 @@ class VehicleControllerNode(TickedNode):
         if phase.phase in AIMING and self.track.pose is not None:
             self.path_offset.aim(self.start, self.config.reference.heading, self.track.pose.translation)
         reference = self.reference(tick.time, *self.path_offset.step())
-        thrust, _ = self.controller.update(state_of(tick.odometry), reference, self.period)
+        state = state_of(tick.odometry)
+        payload = self.payload_weight(tick, state) if self.config.vehicle.payload_feedforward else None
+        thrust, _ = self.controller.update(state, reference, self.period, payload)
         values = [float(x) for x in thrust]
         if self.stamped():
             command = ThrusterCommand(thrust=values)

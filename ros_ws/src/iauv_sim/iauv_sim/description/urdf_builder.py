@@ -187,6 +187,20 @@ class UrdfWriter:
         self.link(name, shapes=shapes)
         self.joint(f"{name}_joint", "fixed", parent, name, origin)
 
+    def buoyancy(self, fluid_density: float, bodies: list[HydroBody]) -> None:
+        """The `<buoyancy>` element of the contract (docs/interfaces.md, "robot_description"): the fluid's
+        density [kg/m^3] and, per body, its displaced volume [m^3] and centre of buoyancy in its link's
+        frame [m]. URDF has no element for either; parsers ignore unknown elements."""
+        element = ElementTree.SubElement(self.root, "buoyancy", fluid_density=f"{fluid_density:.17g}")
+        for body in bodies:
+            ElementTree.SubElement(
+                element,
+                "link",
+                name=body.link,
+                volume=f"{body.volume:.17g}",
+                centre=" ".join(f"{v:.17g}" for v in body.origin[:3, 3]),
+            )
+
     def text(self) -> str:
         ElementTree.indent(self.root)
         return '<?xml version="1.0"?>\n' + ElementTree.tostring(self.root, encoding="unicode") + "\n"
@@ -246,6 +260,7 @@ def build_robot_description(robot: Robot, manipulator: bool = True) -> RobotDesc
         )
 
     if not manipulator:
+        writer.buoyancy(rho, bodies)
         return RobotDescription(urdf=writer.text(), hydro_bodies=bodies, fingertip_radius=0.0)
 
     # Arm mount: D-H frame <0>.
@@ -377,4 +392,5 @@ def build_robot_description(robot: Robot, manipulator: bool = True) -> RobotDesc
             contract.distal_frame(finger),
             homogeneous(rotation_z(gripper.fingertip_frame_angle), [0.0, 0.0, 0.0]),
         )
+    writer.buoyancy(rho, bodies)
     return RobotDescription(urdf=writer.text(), hydro_bodies=bodies, fingertip_radius=gripper.fingertip_radius)
