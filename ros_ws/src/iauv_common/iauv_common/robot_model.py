@@ -164,9 +164,10 @@ class RobotModel:
     def payload_weight_in_water(self, q: Array, gravity: Array) -> Array:
         """The wrench [f; m] [N, N m] that the weight and the buoyancy of everything base_link carries
         (the arm, the hand, the fingers: every body a joint moves) exert on the vehicle, in base_link
-        about its origin, at configuration q [rad] with gravity `gravity` in base_link [m/s^2]: the
-        payload's share of the restoring forces g(eta) of eqs 9 and 34, which the paper leaves to the
-        vehicle's integral action. Static: what the arm's motion adds is not in it."""
+        about its origin, at configuration q [rad] with gravity `gravity` in base_link [m/s^2]: the links'
+        gravity terms g^i of eq 8 with their buoyancy, carried to the vehicle, which eq 34 (whose g(eta)
+        is the vehicle's own) leaves to the integral action. Static: what the arm's motion adds, and
+        an object in hand, are not in it."""
         if self.buoyancy is None:
             raise ValueError("robot_description has no <buoyancy> element: the payload's buoyancy is unknown")
         model, data = self.model, self.data

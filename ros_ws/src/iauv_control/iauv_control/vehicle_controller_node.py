@@ -5,8 +5,8 @@ trapezoidal acceleration, then cruise, never stopping), started by the mission's
 moved sideways while the object is tracked so that it passes the object at the arm's design distance
 (iauv_control.path_offset, on the object track of iauv_control.track_observation); a safe abort ramps
 the speed down and holds. With vehicle.payload_feedforward the arm's weight in water, from the tick's
-joint positions and the description's <buoyancy>, is countered beside g(eta). Thrust goes out stamped with its tick on
-thrusters/command_stamped (contract v2) or unstamped on thrusters/command (v1).
+joint positions and the description's <buoyancy>, is countered beside g(eta). Thrust goes out stamped
+with its tick on thrusters/command_stamped (contract v2) or unstamped on thrusters/command (v1).
 """
 
 from __future__ import annotations
