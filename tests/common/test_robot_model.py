@@ -11,6 +11,7 @@ from iauv_common.geometry import quaternion_to_matrix, rotation_about
 from iauv_common.robot_model import RobotModel
 
 from iauv_sim.description.urdf_builder import build_robot_description
+from iauv_sim.physics.model import RigidBodyState
 from tests.support.configuration import control, robot, robot_model
 from tests.support.physics import at_rest, make_model
 
@@ -20,8 +21,7 @@ def restoring_on_the_vehicle(orientation: np.ndarray, joints: dict[str, float]) 
     with the robot at rest: M dv/dt with no thrust, no effort, no velocity and nothing touching."""
     model = make_model()
     far = at_rest(np.array([50.0, 0.0, 0.0]))  # the object out of reach
-    vehicle = at_rest()
-    vehicle = type(vehicle)(vehicle.position, orientation, vehicle.linear_velocity, vehicle.angular_velocity)
+    vehicle = RigidBodyState(np.zeros(3), orientation, np.zeros(3), np.zeros(3))
     model.set_state(vehicle, np.array([joints.get(n, 0.0) for n in model.joint_names]), None, far)
     model.set_commands(np.zeros(6), np.zeros(13))
     assert not model.contacts()

@@ -34,7 +34,7 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class Buoyancy:
     """What the water holds up: the fluid's density and each body's displaced volume, read off the
-    description's `<buoyancy>` element (docs/interfaces.md, "robot_description")."""
+    description's `<buoyancy>` element (docs/interfaces.md, "Robot description")."""
 
     fluid_density: float  # [kg/m^3]
     links: tuple[str, ...]
@@ -171,8 +171,9 @@ class RobotModel:
         if self.buoyancy is None:
             raise ValueError("robot_description has no <buoyancy> element: the payload's buoyancy is unknown")
         model, data = self.model, self.data
-        self._forward(q)
-        pin.centerOfMass(model, data, q, True)
+        pin.centerOfMass(model, data, q, True)  # the joints' placements with the subtrees' masses
+        pin.updateFramePlacements(model, data)
+        self._fk_q = np.array(q, dtype=float)
         force, moment = np.zeros(3), np.zeros(3)
         for joint in range(1, model.njoints):
             if model.parents[joint] == 0:  # the root of a moving subtree: its mass at its centre of mass

@@ -188,7 +188,7 @@ class UrdfWriter:
         self.joint(f"{name}_joint", "fixed", parent, name, origin)
 
     def buoyancy(self, fluid_density: float, bodies: list[HydroBody]) -> None:
-        """The `<buoyancy>` element of the contract (docs/interfaces.md, "robot_description"): the fluid's
+        """The `<buoyancy>` element of the contract (docs/interfaces.md, "Robot description"): the fluid's
         density [kg/m^3] and, per body, its displaced volume [m^3] and centre of buoyancy in its link's
         frame [m]. URDF has no element for either; parsers ignore unknown elements."""
         element = ElementTree.SubElement(self.root, "buoyancy", fluid_density=f"{fluid_density:.17g}")
