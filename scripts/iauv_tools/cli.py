@@ -231,6 +231,12 @@ def add_campaign(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--tls-key", help="this client's private key (tls://)")
     parser.add_argument("--resume", action="store_true", help="keep the runs already finished in --out")
     parser.add_argument(
+        "--resume-from",
+        metavar="TABLE",
+        help="count the runs of TABLE (the results.csv of a published report, or another folder's "
+        "results.parquet, of this spec) as finished, in --out, and run the others (implies --resume)",
+    )
+    parser.add_argument(
         "--only",
         action="append",
         metavar="NAME=VALUE",

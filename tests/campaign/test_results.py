@@ -1,5 +1,6 @@
 """Campaign results (iauv_tools.campaign.results): Wilson intervals, success per cell, why runs failed,
-rows of older campaigns judged again, and the Parquet and CSV tables."""
+rows of older campaigns judged again, the Parquet and CSV tables, and a published table's rows taken
+as finished runs."""
 
 from __future__ import annotations
 
@@ -9,18 +10,22 @@ import math
 from pathlib import Path
 
 import pytest
+from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.results import (
     POSE_TARGETS,
     abort_reasons,
+    adopt_finished_runs,
     cells,
     collect_rows,
     pose_estimate_figures,
+    read_any_table,
     read_table,
     swept_variables,
     wilson_interval,
     write_tables,
 )
+from iauv_tools.campaign.run import mission_digest
 
 
 def row(index: int, speed: float, seed: int, completed: bool, **extra: object) -> dict:
@@ -93,6 +98,62 @@ def test_tables_hold_every_column_of_every_row(tmp_path: Path) -> None:
     assert back[0]["lift_at_end"] == 0.16 and back[1]["lift_at_end"] is None
     with open(tmp_path / "results.csv") as file:
         assert [r["run_id"] for r in csv.DictReader(file)] == ["r0", "r1"]
+
+
+def test_a_published_csv_reads_back_as_the_rows_that_were_written(tmp_path: Path) -> None:
+    """Text stays text (empty or a JSON vector), null stays null, floats keep their last digit."""
+    rows = [
+        row(0, 0.1, 1, True, var_current="[-0.028720353486739507, 0.0]", lift_at_end=0.1 + 0.2, bag=""),
+        row(1, 0.25, 1, False, var_current="[0.0, 0.0]", lift_at_end=None, bag="runs/0001-r1/mission/bag"),
+    ]
+    write_tables(tmp_path, rows)
+    assert read_any_table(tmp_path / "results.csv") == rows == read_any_table(tmp_path / "results.parquet")
+
+
+def campaign_runs() -> list[dict]:
+    """Two runs as the campaign's spec expands them (RunSpec.as_dict, the fields adoption reads)."""
+    variables = [{"speed": speed, "seed": 1, "current": [0.0, 0.1]} for speed in (0.1, 0.25)]
+    config = {"parameters": {"control": {"gripper": {"balance_floor": 0.65}}}}
+    return [
+        {"run_id": f"r{i}", "index": i, "variables": v, "arguments": ["--speed", str(v["speed"])], "config": config}
+        for i, v in enumerate(variables)
+    ]
+
+
+def published_rows() -> list[dict]:
+    """The two runs' rows in a published table, the first with its mission digest, the second from
+    before it existed; a variable of another case of the campaign (mass) null."""
+    digest = mission_digest(campaign_runs()[0])
+    rows = [row(i, speed, 1, True, var_current="[0.0, 0.1]", var_mass=None) for i, speed in enumerate((0.1, 0.25))]
+    rows[0]["mission_digest"] = digest
+    return rows
+
+
+def test_a_published_tables_runs_count_as_finished_and_a_run_done_here_keeps_its_own_row(tmp_path: Path) -> None:
+    own = tmp_path / "runs" / "0001-r1" / "result.json"
+    own.parent.mkdir(parents=True)
+    own.write_text(json.dumps(row(1, 0.25, 1, False, var_current="[0.0, 0.1]")))
+    assert adopt_finished_runs(tmp_path, campaign_runs(), published_rows(), "report/results.csv") == (1, 0)
+    adopted, kept = collect_rows(tmp_path)
+    expected = {k: v for k, v in published_rows()[0].items() if k != "var_mass"}  # not one of its variables
+    assert adopted == expected | {"imported_from": "report/results.csv"}
+    assert kept["success"] is False and "imported_from" not in kept
+    assert adopt_finished_runs(tmp_path / "elsewhere", campaign_runs(), published_rows(), "t.csv") == (2, 1)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("run_id", "r9"), ("index", 1), ("var_speed", 0.2), ("var_current", "[0.1, 0.0]"), ("mission_digest", "0" * 12)],
+)
+def test_a_row_that_is_not_one_of_the_campaigns_runs_is_refused_and_nothing_is_taken(
+    tmp_path: Path, field: str, value: object
+) -> None:
+    rows = published_rows()
+    rows[0][field] = value
+    with pytest.raises(ConfigurationError) as refused:
+        adopt_finished_runs(tmp_path, campaign_runs(), rows, "report/results.csv")
+    assert len(refused.value.problems) == 1 and "report/results.csv" in refused.value.problems[0]
+    assert not (tmp_path / "runs").exists()
 
 
 def test_target_6_counts_the_runs_within_each_figure_and_those_within_all_three() -> None:

@@ -16,6 +16,7 @@ from iauv_tools.campaign import run as run_module
 from iauv_tools.campaign.run import (
     RunCancelledError,
     finished_result,
+    mission_digest,
     result_row,
     run_directory,
     run_mission,
@@ -23,7 +24,13 @@ from iauv_tools.campaign.run import (
 )
 from tests.e2e.test_mission_lifecycle import processes_naming
 
-RUN = {"run_id": "abc", "index": 3, "variables": {"seed": 2, "speed": 0.25, "current": [0.1, 0.0, 0.0]}}
+RUN = {
+    "run_id": "abc",
+    "index": 3,
+    "variables": {"seed": 2, "speed": 0.25, "current": [0.1, 0.0, 0.0]},
+    "arguments": ["--seed", "2", "--speed", "0.25"],
+    "config": {"parameters": {"control": {"arm": {"joint_bandwidth": 2.0}}}},
+}
 
 
 def mission_folder(root: Path, phase: str, transitions: list[str]) -> Path:
@@ -54,6 +61,15 @@ def test_a_runs_row_carries_its_variables_outcome_and_figures(tmp_path: Path) ->
     assert (row["pose_error_median"], row["pose_error_p95"], row["pose_angle_error_median"]) == (0.006, 0.03, 0.02)
     assert (row["command_latency_p99_ms"], row["wall_time"], row["folder"]) == (12.5, 42.0, "runs/0003-abc")
     assert row["real_time_factor"] == 0.5
+    assert row["mission_digest"] == mission_digest(RUN)
+
+
+def test_the_mission_digest_tells_runs_of_the_same_variables_and_other_settings_apart() -> None:
+    """Twin campaigns (reliability.yaml, reliability_balanced_2hz.yaml) share run ids, not digests."""
+    same = json.loads(json.dumps(RUN))
+    other = RUN | {"config": {"parameters": {"control": {"arm": {"joint_bandwidth": 1.5}}}}}
+    assert mission_digest(same) == mission_digest(RUN) != mission_digest(other)
+    assert mission_digest(RUN) != mission_digest(RUN | {"arguments": ["--seed", "2", "--speed", "0.2"]})
 
 
 def test_a_run_without_a_result_file_is_an_error_and_a_timeout_says_so(tmp_path: Path) -> None:

@@ -189,6 +189,7 @@ def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_
         ("perception.yaml", "perception_balanced_2hz.yaml"),
         ("reliability.yaml", "reliability_balanced_2hz.yaml"),
         ("latency.yaml", "latency_balanced_2hz.yaml"),
+        ("model_one_at_a_time.yaml", "model_one_at_a_time_balanced_2hz.yaml"),
     ],
 )
 def test_a_2hz_campaign_runs_its_plain_campaigns_missions_with_the_balance_and_faster_joints_only(
@@ -198,6 +199,7 @@ def test_a_2hz_campaign_runs_its_plain_campaigns_missions_with_the_balance_and_f
     the grip's balance (floor 0.65) and the joint PIDs at 2 Hz, the only difference."""
     plain, faster = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in (plain_spec, faster_spec))
     assert faster["grid"] == plain["grid"] and faster.get("draws") == plain.get("draws")
+    assert faster.get("cases") == plain.get("cases")
     expected = copy.deepcopy(plain.get("config", {}))
     settings = expected.setdefault("parameters", {}).setdefault("control", {})
     assert "gripper" not in settings and "arm" not in settings

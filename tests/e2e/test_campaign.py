@@ -1,6 +1,7 @@
 """`scripts/iauv campaign` end to end (issue 18): a campaign on a local Dask cluster, whose table agrees
 with its runs' own metrics.json and whose two missions at once, each in a domain it leased, give the
-figures of the same mission run alone; and a campaign through a real scheduler with two workers, one
+figures of the same mission run alone, and which goes on from its published table when its folders
+are gone; and a campaign through a real scheduler with two workers, one
 of which is killed mid-run: its mission is retried on the other and the results are complete."""
 
 from __future__ import annotations
@@ -71,6 +72,16 @@ def test_a_local_campaign_table_agrees_with_its_runs_and_parallel_missions_match
         assert seed_one[key] == alone[key], key
     domains = {json.loads((out / r["folder"] / "mission" / "mission.json").read_text())["domain_id"] for r in rows}
     assert len(domains) == 2
+    published = tmp_path / "published"  # a report in a repository, its run folders gone: the campaign goes on
+    subprocess.run([IAUV, "campaign-report", str(out), "--publish", str(published)], check=True, capture_output=True)
+    again = campaign(tmp_path, "local-again", [1, 2], "--resume-from", str(published / "results.csv"))
+    output, _ = again.communicate(timeout=600)
+    assert again.returncode == 0, output[-3000:]
+    assert "2 finished runs taken from" in output and "(2 already done)" in output
+    assert not list((tmp_path / "local-again").glob("runs/*/mission.log"))  # no mission ran again
+    taken = read_table(tmp_path / "local-again")
+    assert [{k: v for k, v in r.items() if k != "imported_from"} for r in taken] == rows
+    assert {r["imported_from"] for r in taken} == {str(published / "results.csv")}
 
 
 def free_port() -> int:

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import pyarrow
 import yaml
 from distributed import as_completed
 from iauv_common.atomic_files import write_json_atomically
@@ -23,15 +24,15 @@ from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.engine import EngineError, TlsFiles, local_cluster, remote_client
 from iauv_tools.campaign.report import write_campaign_report
-from iauv_tools.campaign.results import collect_rows, write_tables
+from iauv_tools.campaign.results import adopt_finished_runs, collect_rows, read_any_table, write_tables
 from iauv_tools.campaign.run import (
     RESULT,
     finished_result,
+    identity_columns,
     run_directory,
     run_mission,
     stop_leftovers,
     stop_runs_under_way,
-    variable_columns,
     wait_for_previous_attempt,
 )
 from iauv_tools.campaign.spec import RunSpec, expand, load_spec, select_runs
@@ -95,7 +96,7 @@ def run(arguments: argparse.Namespace) -> int:
             print(f"{PROG}: {arguments.spec}: {problem}", file=sys.stderr)
         return 2
     out = Path(arguments.out) if arguments.out else Path("results") / f"campaign-{spec.name}"
-    if out.exists() and any(out.iterdir()) and not arguments.resume:
+    if out.exists() and any(out.iterdir()) and not (arguments.resume or arguments.resume_from):
         return fail(f"{out} is not empty: choose another --out, or --resume the campaign in it")
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -106,6 +107,25 @@ def run(arguments: argparse.Namespace) -> int:
         for problem in error.problems:
             print(f"{PROG}: {arguments.spec}: config: {problem}", file=sys.stderr)
         return 2
+    if arguments.resume_from:
+        table = Path(arguments.resume_from)
+        try:
+            adopted, unchecked = adopt_finished_runs(
+                out, [r.as_dict() for r in runs], read_any_table(table), str(table)
+            )
+        except (OSError, pyarrow.ArrowInvalid) as error:
+            return fail(f"--resume-from {table}: {error}")
+        except ConfigurationError as error:
+            for problem in error.problems:
+                print(f"{PROG}: --resume-from: {problem}", file=sys.stderr)
+            return 2
+        print(f"[campaign] {adopted} finished runs taken from {table}", flush=True)
+        if unchecked:
+            print(
+                f"[campaign] warning: {unchecked} of them carry no mission_digest (written before it existed): "
+                "that their missions had this spec's settings beside its variables is not checked",
+                flush=True,
+            )
     if arguments.workers is not None and arguments.workers < 1:
         return fail(f"--workers {arguments.workers}: at least 1")
     tls = None
@@ -193,9 +213,7 @@ def error_row(out: Path, r: RunSpec, error: BaseException) -> dict[str, Any]:
     folder.mkdir(parents=True, exist_ok=True)
     log = folder / "mission.log"
     row = {
-        "run_id": r.run_id,
-        "index": r.index,
-        **variable_columns(r.variables),
+        **identity_columns(r.as_dict()),
         "status": "error",
         "outcome": "ERROR",
         "completed": False,

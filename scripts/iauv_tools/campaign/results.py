@@ -15,8 +15,10 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.csv
 import pyarrow.parquet
+from iauv_common.atomic_files import write_json_atomically
+from iauv_common.validation import ConfigurationError
 
-from iauv_tools.campaign.run import RESULT
+from iauv_tools.campaign.run import RESULT, mission_digest, run_directory, variable_columns
 from iauv_tools.campaign.success import shortfalls
 
 Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
@@ -66,6 +68,53 @@ def write_tables(out: Path, rows: list[dict[str, Any]]) -> None:
 
 def read_table(out: Path) -> list[dict[str, Any]]:
     return pyarrow.parquet.read_table(out / "results.parquet").to_pylist()
+
+
+def read_any_table(path: Path) -> list[dict[str, Any]]:
+    """The rows of a results.parquet or of a results.csv (a published report's), as write_tables wrote
+    them: in the CSV a quoted cell is text (an empty one too), an unquoted empty cell is null, the
+    others numbers and booleans, floats to the last digit."""
+    if path.suffix == ".parquet":
+        return pyarrow.parquet.read_table(path).to_pylist()
+    options = pyarrow.csv.ConvertOptions(quoted_strings_can_be_null=False)
+    return pyarrow.csv.read_csv(path, convert_options=options).to_pylist()
+
+
+def adopt_finished_runs(
+    out: Path, runs: list[dict[str, Any]], rows: list[dict[str, Any]], source: str
+) -> tuple[int, int]:
+    """Count the rows of another folder's table (`source`, e.g. a published report's results.csv) as
+    finished runs of this campaign: each row's result.json goes into its run's folder under `out`, with
+    `imported_from` naming the table, so that --resume runs only the others. A run already finished in
+    `out` keeps its own row. Returns how many rows were adopted and how many of those had no
+    mission_digest to check (rows written before it existed). ConfigurationError (and nothing written)
+    names each row that is not one of `runs`: its id unknown, or its index, variables or mission digest
+    not the run's."""
+    by_id = {r["run_id"]: r for r in runs}
+    problems = []
+    for row in rows:
+        run = by_id.get(row.get("run_id"))
+        if run is None:
+            problems.append(f"{source}: run {row.get('run_id')} is not one of this campaign's")
+            continue
+        theirs = {k: v for k, v in row.items() if k.startswith("var_") and v is not None}  # null: not its variable
+        if row.get("index") != run["index"] or theirs != variable_columns(run["variables"]):
+            problems.append(f"{source}: run {run['run_id']} has other variables than this campaign's: {theirs}")
+        elif row.get("mission_digest") not in (None, mission_digest(run)):
+            problems.append(f"{source}: run {run['run_id']}'s mission had other settings than this campaign's")
+    if problems:
+        raise ConfigurationError(problems)
+    adopted = unchecked = 0
+    for row in rows:
+        folder = run_directory(out, by_id[row["run_id"]])
+        if (folder / RESULT).is_file():
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        own = {k: v for k, v in row.items() if not (k.startswith("var_") and v is None)}
+        write_json_atomically(folder / RESULT, own | {"imported_from": source})
+        adopted += 1
+        unchecked += row.get("mission_digest") is None
+    return adopted, unchecked
 
 
 def swept_variables(rows: list[dict[str, Any]]) -> list[str]:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import ctypes
+import hashlib
 import json
 import os
 import shutil
@@ -184,6 +185,23 @@ def variable_columns(variables: dict[str, Any]) -> dict[str, Any]:
     return {f"var_{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in sorted(variables.items())}
 
 
+def mission_digest(run: dict[str, Any]) -> str:
+    """What the run's mission is given, its arguments and its --config, as 12 hex digits: two campaigns
+    whose runs have the same variables (the same run ids) and other settings differ in it."""
+    text = json.dumps({"arguments": list(run["arguments"]), "config": run["config"]}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def identity_columns(run: dict[str, Any]) -> dict[str, Any]:
+    """The columns that say which run a row is: its id, index, variables and mission digest."""
+    return {
+        "run_id": run["run_id"],
+        "index": run["index"],
+        **variable_columns(run["variables"]),
+        "mission_digest": mission_digest(run),
+    }
+
+
 def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bool, wall: float) -> dict[str, Any]:
     """The run's row: its variables, outcome, the mission's figures (None where the run has none)."""
     mission = folder / "mission"
@@ -202,9 +220,7 @@ def result_row(run: dict[str, Any], folder: Path, returncode: int, timed_out: bo
     missing = shortfalls(final, metrics)
     log = folder / "mission.log"
     row: dict[str, Any] = {
-        "run_id": run["run_id"],
-        "index": run["index"],
-        **variable_columns(run["variables"]),
+        **identity_columns(run),
         "status": status,
         "outcome": final,
         "completed": final == "COMPLETED",
