@@ -1,7 +1,10 @@
 """The realtime targets of issue 13: `scripts/iauv mission --stepping realtime` at 0.25 m/s with noisy
 sensors and recording on, the simulator free-running at realtime_factor 1.0 (the target) and 0.5 and
 0.25 (what 2 cores hold). Per factor: whether the mission completed, the share of ticks that got all
-three commands within one control period of their joint_states, unanswered ticks, command age and
+three commands within one control period of their joint_states (the target's figure: before the
+simulator stepped the tick or after, then acting a tick later) and the share that got them before the
+step (the simulator's own physics and publishing before joint_states leave the stack less than a
+period for that), unanswered ticks, command age and
 latency p99, what the recorder lost (ticks the simulator stepped against joint_states and IMU samples
 in the bag) and the non-finite commands the simulator rejected.
 """
@@ -37,7 +40,10 @@ def run_mission(out: Path, factor: float) -> dict[str, float]:
     return {
         "completed": float(outcome["phase"] == "COMPLETED"),
         "sim time [s]": outcome["sim_time"],
-        "ticks answered in time [%]": 100.0 * timing["ticks_answered_in_time"] / ticks,
+        "ticks answered before their step [%]": 100.0 * timing["ticks_answered_in_time"] / ticks,
+        "ticks answered within a period of their joint_states [%]": 100.0
+        * timing["ticks_answered_within_a_period"]
+        / ticks,
         "unanswered ticks": float(timing["unanswered_ticks"]),
         "command age p99 [ms]": timing["command_age_ms"]["p99"],
         "command latency p99 [ms]": timing["command_latency_ms"]["p99"],

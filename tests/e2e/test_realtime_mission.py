@@ -57,6 +57,8 @@ def test_a_realtime_mission_ends_in_a_final_phase_and_reports_its_timing(tmp_pat
     assert timing["ticks"] >= 100
     assert 0 <= timing["unanswered_ticks"] <= timing["ticks"]
     assert 0 <= timing["ticks_answered_in_time"] <= timing["ticks"]
+    # answered before the step is within a period too (the last tick is not judged)
+    assert timing["ticks_answered_in_time"] <= timing["ticks_answered_within_a_period"] + 1 <= timing["ticks"] + 1
     for name in ("command_latency_ms", "command_age_ms", "tick_jitter_ms"):
         assert all(math.isfinite(timing[name][p]) for p in ("p50", "p99", "max")), (name, timing[name])
     # sim time never runs ahead of the wall clock times realtime_factor (behind it on a loaded machine)

@@ -194,3 +194,33 @@ def test_the_timing_figures_measure_latency_after_the_tick_s_joint_states() -> N
     assert timing["latency"]["max"] == pytest.approx(0.015)
     assert timing["ticks_answered_in_time"] == 1  # 15 ms is more than the 10 ms period
     assert timing["jitter"]["max"] == pytest.approx(0.01)
+
+
+def test_a_command_after_the_step_within_a_period_of_its_joint_states_counts_within_a_period() -> None:
+    """Realtime: the step comes before the period since joint_states is over (the simulator's own
+    physics and publishing came first). A late command within the period counts within a period, not
+    as answered before the step, and its latency is measured; one after the period counts in neither."""
+    g = gate(realtime=True)
+    g.open(0, wall=100.0)
+    for actuator in ACTUATORS:
+        g.offer(actuator, 0, ONE, wall=100.003)
+    g.close(0)  # answered before the step, 3 ms after joint_states
+    g.open(TICK, wall=100.012)
+    for actuator in (THRUSTERS, GRIPPER):
+        g.offer(actuator, TICK, ONE, wall=100.015)
+    g.close(TICK)  # at 100.020: the arm's answer is not in yet
+    assert g.offer(ARM, TICK, ONE, wall=100.021) is Refusal.LATE  # 9 ms after its joint_states
+    assert g.offer(ARM, TICK, 2 * ONE, wall=100.021) is Refusal.LATE  # a second one: not its first
+    g.open(2 * TICK, wall=100.022)
+    for actuator in (THRUSTERS, GRIPPER):
+        g.offer(actuator, 2 * TICK, ONE, wall=100.025)
+    g.close(2 * TICK)
+    g.offer(ARM, 2 * TICK, ONE, wall=100.033)  # 11 ms: more than a period
+    g.open(3 * TICK, wall=100.034)
+    for actuator in ACTUATORS:
+        g.offer(actuator, 3 * TICK, ONE, wall=100.036)
+    g.close(3 * TICK)  # judges tick 2
+    timing = g.timing()
+    assert (timing["unanswered_ticks"], timing["ticks_answered_in_time"]) == (2, 2)  # ticks 0 and 3
+    assert timing["ticks_answered_within_a_period"] == 2  # ticks 0 and 1; 2 is out, 3 not judged yet
+    assert timing["latency_by_actuator"][ARM]["max"] == pytest.approx(0.011)

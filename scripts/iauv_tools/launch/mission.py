@@ -194,7 +194,7 @@ def timing_of(values: dict[str, str]) -> dict[str, Any]:
 
     figures: dict[str, Any] = {
         key: int(number(key)) if values.get(key, "").isdigit() else number(key)
-        for key in ("ticks", "unanswered_ticks", "ticks_answered_in_time")
+        for key in ("ticks", "unanswered_ticks", "ticks_answered_in_time", "ticks_answered_within_a_period")
     }
     for name in ("command_latency", "command_age", "tick_jitter"):
         figures[f"{name}_ms"] = {p: number(f"{name}_{p}_ms") for p in ("p50", "p99", "max")}

@@ -107,7 +107,10 @@ class CommandGate:
         self.refused: Counter[tuple[str, Refusal]] = Counter()
         self.ticks = 0
         self.unanswered_ticks = 0  # a tick stepped while some lockstep actuator had not answered it
-        self.ticks_in_time = 0  # every lockstep actuator answered within one period of its joint_states
+        self.ticks_in_time = 0  # every lockstep actuator answered before the step, within one period
+        # every lockstep actuator's first command for the tick came within one period of its joint_states,
+        # before the step or after it (realtime: then it acts from the next tick); judged a tick later
+        self.ticks_within_period = 0
         self.latency: dict[str, deque[float]] = {a: deque(maxlen=window) for a in ACTUATORS}  # [s, wall]
         self.age: deque[float] = deque(maxlen=window)  # [s of sim time] of the commands applied, worst actuator
         self.tick_intervals: deque[float] = deque(maxlen=window)  # [s, wall] between joint_states
@@ -170,6 +173,8 @@ class CommandGate:
                 self.unanswered_ticks += 1
             elif all(answered[name] - self._published[tick] <= self.wall_period for name in self.lockstep):
                 self.ticks_in_time += 1
+            if self._last_closed is not None and self._last_closed in self._published:
+                self.ticks_within_period += self._within_period(self._last_closed)
             commands: dict[str, Array | None] = {}
             ages = []
             for name, actuator in self._actuators.items():
@@ -183,6 +188,15 @@ class CommandGate:
                 self.age.append(max(ages))
             self._open, self._last_closed = None, tick
             return commands
+
+    def _within_period(self, tick: int) -> bool:
+        """Whether every lockstep actuator's first command for `tick` came within one period of its
+        joint_states. Judged when the next tick is stepped: by then that period is over, unless the
+        simulator itself took longer than a period between the two (a tick judged early counts out)."""
+        answered = self._answered_at.get(tick, {})
+        return all(
+            name in answered and answered[name] - self._published[tick] <= self.wall_period for name in self.lockstep
+        )
 
     def in_safe_state(self, tick: int) -> list[str]:
         """The actuators without a valid command for command_timeout at tick `tick`."""
@@ -227,6 +241,9 @@ class CommandGate:
                 if not self._missing():
                     self._condition.notify_all()
                 return None
+            if actuator not in self._answered_at[stamp]:  # its first command for that tick, after the step
+                self._answered_at[stamp][actuator] = wall
+                self.latency[actuator].append(wall - self._published[stamp])
             if self.realtime and (a.stamp is None or stamp > a.stamp):
                 self._take(a, stamp, values)
             a.silent = False  # it is alive: the next ticks wait for it again
@@ -244,14 +261,15 @@ class CommandGate:
 
     # -- figures ---------------------------------------------------------------------------------------
     def timing(self) -> dict[str, object]:
-        """Latency [s] of each actuator's commands after their joint_states, age [s] of the commands
-        applied, tick interval jitter [s] (|interval - wall period|), and the counts."""
+        """Latency [s] of each actuator's first command for a tick after its joint_states (late ones
+        too), age [s] of the commands applied, tick interval jitter [s] (|interval - wall period|), and the counts."""
         with self._condition:
             latencies = [v for values in self.latency.values() for v in values]
             return {
                 "ticks": self.ticks,
                 "unanswered_ticks": self.unanswered_ticks,
                 "ticks_answered_in_time": self.ticks_in_time,
+                "ticks_answered_within_a_period": self.ticks_within_period,
                 "latency": percentiles(latencies),
                 "latency_by_actuator": {a: percentiles(v) for a, v in self.latency.items()},
                 "age": percentiles(self.age),

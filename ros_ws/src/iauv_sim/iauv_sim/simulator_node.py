@@ -399,6 +399,7 @@ class Simulator(LeanNode):
             "ticks": str(timing["ticks"]),
             "unanswered_ticks": str(timing["unanswered_ticks"]),
             "ticks_answered_in_time": str(timing["ticks_answered_in_time"]),
+            "ticks_answered_within_a_period": str(timing["ticks_answered_within_a_period"]),
             "silent": ", ".join(timing["silent"]),
             "live": ", ".join(timing["live"]),
             "safe_state": ", ".join(self.gate.in_safe_state(self.tick * self.period_ns)),

@@ -282,7 +282,8 @@ def timing_line(t: dict[str, Any]) -> str:
     latency, age = t["command_latency_ms"], t["command_age_ms"]
     refused = sum(t["refused"].values()) + sum(t["rejected"].values())
     return (
-        f"ticks {t['ticks']}: {t['unanswered_ticks']} unanswered, {t['ticks_answered_in_time']} answered within a "
-        f"period, {refused} commands refused or rejected; command latency p50 {latency['p50']:.1f} ms, p99 "
+        f"ticks {t['ticks']}: {t['unanswered_ticks']} unanswered, {t['ticks_answered_in_time']} answered before "
+        f"the step and within a period, {t.get('ticks_answered_within_a_period', 'n/a')} within a period of "
+        f"their joint_states, {refused} commands refused or rejected; command latency p50 {latency['p50']:.1f} ms, p99 "
         f"{latency['p99']:.1f} ms, max {latency['max']:.1f} ms; command age p99 {age['p99']:.0f} ms"
     ) + (f"; sim/wall {t['real_time_factor_over_run']:.2f} over the run" if "real_time_factor_over_run" in t else "")
