@@ -67,7 +67,7 @@ def write_tables(out: Path, rows: list[dict[str, Any]]) -> None:
 
 
 def read_table(out: Path) -> list[dict[str, Any]]:
-    return pyarrow.parquet.read_table(out / "results.parquet").to_pylist()
+    return read_any_table(out / "results.parquet")
 
 
 def read_any_table(path: Path) -> list[dict[str, Any]]:

@@ -171,7 +171,7 @@ class CommandGate:
             answered = self._answered_at.get(tick, {})
             if any(name not in answered for name in self.lockstep):
                 self.unanswered_ticks += 1
-            elif all(answered[name] - self._published[tick] <= self.wall_period for name in self.lockstep):
+            elif self._within_period(tick):  # before the step: only the answers that came before it are in
                 self.ticks_in_time += 1
             if self._last_closed is not None and self._last_closed in self._published:
                 self.ticks_within_period += self._within_period(self._last_closed)
