@@ -59,6 +59,10 @@ def test_the_mission_directory_holds_the_bag_logs_and_figures(mission: dict[str,
         assert (out / figure).stat().st_size > 10_000
     outcome = json.loads((out / "mission.json").read_text())
     assert outcome["phase"] == mission["metrics"]["final_phase"] == "COMPLETED"
+    # every phase from the first: the orchestrator's monitor is a participant of the start-up handshake
+    phases = [t["phase"] for t in outcome["transitions"]]
+    assert phases == ["NAVIGATION", "TRACKING", "POSITIONING", "GRASPING", "LIFTING", "COMPLETED"], phases
+    assert outcome["transitions"][0]["time"] == 0.0
 
 
 def test_every_tick_is_answered_and_no_command_is_refused(mission: dict[str, Any]) -> None:

@@ -124,6 +124,21 @@ def test_the_stack_is_ready_once_every_participant_and_the_sequencer_are(stack: 
     assert wait_for(lambda: recorder.get(contract.STACK_READY)[-1].ready), recorder.get(contract.STACK_READY)[-1]
 
 
+def test_a_reader_of_the_phases_the_publisher_cannot_serve_does_not_hold_the_stack_back(stack: tuple) -> None:
+    """The sequencer waits until its phase publisher has matched every reader it can serve (the mission's
+    monitor once lost NAVIGATION and TRACKING); one asking for transient local never matches the volatile
+    publisher, and a user's reader of that kind must not keep the mission from starting."""
+    h, sequencer, world, recorder = stack
+    reader = h.add(Node("transient_local_reader", namespace="iauv", context=h.context))
+    never = reader.create_subscription(MissionPhase, contract.MISSION_PHASE, lambda _: None, LATCHED)
+    shown = lambda: [r.node_name for r in sequencer.get_subscriptions_info_by_topic(sequencer.phase_pub.topic_name)]  # noqa: E731
+    assert wait_for(lambda: "transient_local_reader" in shown())
+    for name in PARTICIPANTS:
+        world.say_ready(name, True)
+    assert wait_for(lambda: recorder.get(contract.STACK_READY)[-1].ready), recorder.get(contract.STACK_READY)[-1]
+    assert never.get_publisher_count() == 0
+
+
 def ready_and_ticking(sequencer: Sequencer, world: World, recorder: Recorder, ticks: int) -> None:
     for name in PARTICIPANTS:
         world.say_ready(name, True)

@@ -3,7 +3,8 @@
 Checks the whole configuration, then starts the recorder, the stack (its nodes and the sequencer, in
 one process by default) and, unless --external-sim, the simulator, all in a ROS domain of their own
 when the user set none. The start-up handshake (docs/interfaces.md, "Start-up") decides the first
-tick: the simulator waits until the sequencer says every participant, the recorder included, is ready.
+tick: the simulator waits until the sequencer says every participant, the recorder and this process's
+monitor (iauv_tools.launch.monitor) included, is ready.
 It follows the task through its phases with a progress line, aborts safely when a process dies, and
 shuts everything down; the bag, mission.json, metrics.json and the figures go into the output
 directory.
@@ -24,21 +25,14 @@ from pathlib import Path
 from typing import Any
 
 import rclpy
-from diagnostic_msgs.msg import DiagnosticArray
-from iauv_common import contract
 from iauv_common.atomic_files import write_json_atomically
 from iauv_common.contract import ENDED_PHASES, NAMESPACE, Phase
 from iauv_common.ros.executor import LeanExecutor
-from iauv_common.ros.lean_node import LeanNode
-from iauv_common.ros.qos import LATCHED, RELIABLE
 from iauv_common.ros.spinning import interrupt
 from iauv_common.validation import ConfigurationError
 from rclpy.executors import ExternalShutdownException
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
-from std_msgs.msg import String
 
-from iauv_msgs.msg import MissionPhase, Readiness
 from iauv_tools import environment
 from iauv_tools.bags.recorder import DISK_FULL
 from iauv_tools.cli import build_parser
@@ -52,6 +46,7 @@ from iauv_tools.launch.mission_config import (
     load_mission_config,
     parameter_file,
 )
+from iauv_tools.launch.monitor import MONITOR, MissionMonitor
 from iauv_tools.live.port import port_problem
 
 RECORDER = "/iauv_tools/recorder"
@@ -108,79 +103,6 @@ def reserve_room(out: Path) -> Path:
     finally:
         os.close(descriptor)
     return reserve
-
-
-class MissionMonitor(LeanNode):
-    """The orchestrator's eye on the graph: the phases, the simulator's diagnostics, the stack's
-    readiness; and its voice: the safe abort."""
-
-    def __init__(self) -> None:
-        super().__init__("mission_monitor", namespace=NAMESPACE)
-        self.lock = threading.Lock()
-        self.phase: MissionPhase | None = None
-        self.history: list[dict[str, Any]] = []
-        self.diagnostics: dict[str, str] = {}
-        self.diagnostics_count = 0
-        self.stack_ready: Readiness | None = None
-        self.restarts = 0
-        # (wall [s, monotonic], sim [s]) at the first and the latest phase message of the session
-        self.session_start: tuple[float, float] | None = None
-        self.latest: tuple[float, float] | None = None
-        self.abort_pub = self.create_publisher(String, contract.MISSION_ABORT, RELIABLE)
-        self.create_subscription(
-            MissionPhase,
-            contract.MISSION_PHASE,
-            self.on_phase,
-            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
-        )
-        self.create_subscription(DiagnosticArray, contract.DIAGNOSTICS, self.on_diagnostics, RELIABLE)
-        self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
-
-    def on_phase(self, message: MissionPhase) -> None:
-        with self.lock:
-            stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
-            if self.phase is not None and stamp + 0.5 < self.sim_time:
-                self.restarts += 1
-                self.history.append({"time": stamp, "phase": "RESTART", "reason": "the simulator restarted"})
-                self.session_start = None
-            self.latest = (time.monotonic(), stamp)
-            if self.session_start is None:
-                self.session_start = self.latest
-            changed = self.phase is None or (message.phase, message.transitions) != (
-                self.phase.phase,
-                self.phase.transitions,
-            )
-            if changed and message.phase != Phase.IDLE:
-                start = message.phase_start.sec + message.phase_start.nanosec * 1e-9
-                self.history.append({"time": start, "phase": message.name, "reason": message.reason})
-            self.phase = message
-
-    def on_diagnostics(self, message: DiagnosticArray) -> None:
-        for status in message.status:
-            if status.hardware_id == "iauv_sim" or status.name.startswith("iauv_sim"):
-                with self.lock:
-                    self.diagnostics = {kv.key: kv.value for kv in status.values}
-                    self.diagnostics_count += 1
-
-    def on_stack_ready(self, message: Readiness) -> None:
-        self.stack_ready = message
-
-    @property
-    def sim_time(self) -> float:
-        if self.phase is None:
-            return 0.0
-        return self.phase.header.stamp.sec + self.phase.header.stamp.nanosec * 1e-9
-
-    def real_time_factor_over_run(self) -> float:
-        """Sim seconds per wall second from the session's first phase message to its latest (the
-        simulator's `real_time_factor` is the last diagnostics window's); nan before two of them."""
-        with self.lock:
-            if self.session_start is None or self.latest is None or self.latest[0] <= self.session_start[0]:
-                return float("nan")
-            return (self.latest[1] - self.session_start[1]) / (self.latest[0] - self.session_start[0])
-
-    def abort(self, reason: str) -> None:
-        self.abort_pub.publish(String(data=reason))
 
 
 def timing_of(values: dict[str, str]) -> dict[str, Any]:
@@ -278,7 +200,11 @@ def run(arguments: Any, console: Console) -> int:
         lease = acquire_domain_id()
         os.environ["ROS_DOMAIN_ID"] = str(lease.domain_id)
     say = console.say
-    config.parameters["sequencer"]["participants"] = [*config.parameters["sequencer"]["participants"], RECORDER]
+    config.parameters["sequencer"]["participants"] = [
+        *config.parameters["sequencer"]["participants"],
+        RECORDER,
+        MONITOR,
+    ]
     files = {}
     for name, tree in config.parameters.items():
         if arguments.external_sim and name not in STACK_FILES:

@@ -23,6 +23,7 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.conversions import se3_of, to_stamp
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER, RELIABLE
+from iauv_common.ros.readiness import readers_not_matched
 from iauv_common.ros.spinning import run_node
 from iauv_common.ros.ticked_node import Perception, PhaseState, Tick, TickedNode
 from std_msgs.msg import String
@@ -58,12 +59,21 @@ class Sequencer(TickedNode):
     # -- the handshake -------------------------------------------------------------------------------
     def on_node_ready(self, message: Readiness) -> None:
         self.readiness[message.node] = message
-        self.publish_stack_readiness()
+        self.update_readiness()
 
     def update_readiness(self) -> None:
         super().update_readiness()
         if hasattr(self, "readiness"):
             self.publish_stack_readiness()
+
+    def waiting_for(self) -> list[str]:
+        """Also: the phase publisher matched by every reader the graph shows (the recorder, a mission's
+        monitor): the topic is volatile, and a phase sent before the match, NAVIGATION say, would be lost
+        to it (iauv_common.ros.readiness.readers_not_matched)."""
+        missing = super().waiting_for()
+        if readers_not_matched(self, self.phase_pub):
+            missing.append(f"{self.phase_pub.topic_name} matched by every reader")
+        return missing
 
     def unrecorded(self) -> list[str]:
         """What a recorder among the participants is not subscribed to yet, of the topics the

@@ -21,6 +21,7 @@ from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED
+from iauv_common.ros.readiness import published_topics, readiness_of
 from iauv_common.validation import Schema, field
 from iauv_msgs.msg import Readiness, SimulatorInfo
 
@@ -81,16 +82,11 @@ class StackNode(LeanNode):
     def update_readiness(self) -> None:
         """Publish the node's readiness (with the topics it publishes) when it changed."""
         missing = self.waiting_for()
-        topics = sorted({p.topic_name for p in self.publishers} - set(contract.ROS_HOUSEKEEPING))
-        state = (not missing, ", ".join(missing), tuple(topics))
+        state = (not missing, ", ".join(missing), tuple(published_topics(self)))
         if state == self._readiness:
             return
         self._readiness = state
-        message = Readiness(node=self.get_fully_qualified_name(), ready=state[0], detail=state[1])
-        message.published_topics = topics
-        message.contract_version = contract.CONTRACT_VERSION
-        message.header.stamp = self.get_clock().now().to_msg()
-        self._readiness_pub.publish(message)
+        self._readiness_pub.publish(readiness_of(self, state[0], state[1]))
         if state[0]:
             self.get_logger().info("ready")
             self._readiness_poll.cancel()

@@ -1,0 +1,120 @@
+"""The orchestrator's node: its eye on the graph (the phases, the simulator's diagnostics, the stack's
+readiness) and its voice (the safe abort).
+
+It takes part in the start-up handshake (docs/interfaces.md, "Start-up") as a participant of the
+sequencer: ready once the sequencer's mission/phase publisher has matched its subscription. The
+topic is volatile, so a monitor matched after NAVIGATION was published would never see the mission's
+first phases, and mission.json would lack them (it once began at POSITIONING, and a restart went
+unnoticed).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+from diagnostic_msgs.msg import DiagnosticArray
+from iauv_common import contract
+from iauv_common.contract import NAMESPACE, Phase
+from iauv_common.ros.lean_node import LeanNode
+from iauv_common.ros.qos import LATCHED, RELIABLE
+from iauv_common.ros.readiness import readiness_of
+from rclpy.clock import Clock, ClockType
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from iauv_msgs.msg import MissionPhase, Readiness
+
+MONITOR_NAME = "mission_monitor"
+MONITOR = f"{NAMESPACE}/{MONITOR_NAME}"  # its fully qualified name, among the sequencer's participants
+# A phase message this much older than the latest one [s] starts a new session (the simulator restarted).
+RESTART_STEP_BACK = 0.5
+
+
+class MissionMonitor(LeanNode):
+    def __init__(self, **node_options: object) -> None:
+        super().__init__(MONITOR_NAME, namespace=NAMESPACE, **node_options)
+        self.lock = threading.Lock()
+        self.phase: MissionPhase | None = None
+        self.history: list[dict[str, Any]] = []
+        self.diagnostics: dict[str, str] = {}
+        self.diagnostics_count = 0
+        self.stack_ready: Readiness | None = None
+        self.restarts = 0
+        # (wall [s, monotonic], sim [s]) at the first and the latest phase message of the session
+        self.session_start: tuple[float, float] | None = None
+        self.latest: tuple[float, float] | None = None
+        self.abort_pub = self.create_publisher(String, contract.MISSION_ABORT, RELIABLE)
+        self.readiness_pub = self.create_publisher(Readiness, contract.NODE_READY, LATCHED)
+        self.phase_sub = self.create_subscription(
+            MissionPhase,
+            contract.MISSION_PHASE,
+            self.on_phase,
+            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+        )
+        self.create_subscription(DiagnosticArray, contract.DIAGNOSTICS, self.on_diagnostics, RELIABLE)
+        self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
+        self.announced: bool | None = None
+        # Steady clock: matching takes a moment after discovery, and no message says when it is done.
+        self.readiness_poll = self.create_timer(
+            0.05, self.announce_readiness, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
+        self.announce_readiness()
+
+    def announce_readiness(self) -> None:
+        """Not ready until a publisher of mission/phase has matched the monitor's subscription, then ready
+        (published when it changes; the poll stops once ready)."""
+        ready = self.phase_sub.get_publisher_count() > 0
+        if ready != self.announced:
+            self.announced = ready
+            detail = "" if ready else f"a matched publisher of {self.phase_sub.topic_name}"
+            self.readiness_pub.publish(readiness_of(self, ready, detail))
+        if ready:
+            self.readiness_poll.cancel()
+
+    def on_phase(self, message: MissionPhase) -> None:
+        with self.lock:
+            stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+            if self.phase is not None and stamp + RESTART_STEP_BACK < self.sim_time:
+                self.restarts += 1
+                self.history.append({"time": stamp, "phase": "RESTART", "reason": "the simulator restarted"})
+                self.session_start = None
+            self.latest = (time.monotonic(), stamp)
+            if self.session_start is None:
+                self.session_start = self.latest
+            changed = self.phase is None or (message.phase, message.transitions) != (
+                self.phase.phase,
+                self.phase.transitions,
+            )
+            if changed and message.phase != Phase.IDLE:
+                start = message.phase_start.sec + message.phase_start.nanosec * 1e-9
+                self.history.append({"time": start, "phase": message.name, "reason": message.reason})
+            self.phase = message
+
+    def on_diagnostics(self, message: DiagnosticArray) -> None:
+        for status in message.status:
+            if status.hardware_id == "iauv_sim" or status.name.startswith("iauv_sim"):
+                with self.lock:
+                    self.diagnostics = {kv.key: kv.value for kv in status.values}
+                    self.diagnostics_count += 1
+
+    def on_stack_ready(self, message: Readiness) -> None:
+        self.stack_ready = message
+
+    @property
+    def sim_time(self) -> float:
+        if self.phase is None:
+            return 0.0
+        return self.phase.header.stamp.sec + self.phase.header.stamp.nanosec * 1e-9
+
+    def real_time_factor_over_run(self) -> float:
+        """Sim seconds per wall second from the session's first phase message to its latest (the
+        simulator's `real_time_factor` is the last diagnostics window's); nan before two of them."""
+        with self.lock:
+            if self.session_start is None or self.latest is None or self.latest[0] <= self.session_start[0]:
+                return float("nan")
+            return (self.latest[1] - self.session_start[1]) / (self.latest[0] - self.session_start[0])
+
+    def abort(self, reason: str) -> None:
+        self.abort_pub.publish(String(data=reason))

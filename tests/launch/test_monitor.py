@@ -1,0 +1,54 @@
+"""iauv_tools.launch.monitor: the orchestrator's monitor takes part in the start-up handshake and keeps
+the mission's phases, a restart among them."""
+
+from __future__ import annotations
+
+import pytest
+from iauv_common import contract
+from iauv_common.contract import Phase
+from iauv_common.ros.qos import LATCHED_PER_PUBLISHER, RELIABLE
+from rclpy.node import Node
+
+from iauv_msgs.msg import MissionPhase, Readiness
+from iauv_tools.launch.monitor import MONITOR, MissionMonitor
+from tests.support.ros_harness import Recorder, harness, wait_for
+
+pytestmark = pytest.mark.process
+
+
+def phase(stamp: float, which: Phase, start: float, transitions: int) -> MissionPhase:
+    message = MissionPhase(phase=int(which), name=which.name, reason=f"{which.name} reason", transitions=transitions)
+    message.header.stamp.sec, message.header.stamp.nanosec = divmod(round(stamp * 1e9), 1_000_000_000)
+    message.phase_start.sec, message.phase_start.nanosec = divmod(round(start * 1e9), 1_000_000_000)
+    return message
+
+
+def test_the_monitor_is_ready_once_a_phase_publisher_has_matched_it_and_keeps_each_phase_and_restart() -> None:
+    with harness() as h:
+        readiness = h.add(Recorder(h.context, {contract.NODE_READY: (Readiness, LATCHED_PER_PUBLISHER)}))
+        monitor = h.add(MissionMonitor(context=h.context))
+        assert wait_for(lambda: readiness.get(contract.NODE_READY))
+        first = readiness.get(contract.NODE_READY)[0]
+        assert first.node == MONITOR and not first.ready and contract.MISSION_PHASE in first.detail, first
+        assert f"/iauv/{contract.MISSION_ABORT}" in first.published_topics
+        sequencer = h.add(Node("sequencer", namespace="iauv", context=h.context))
+        publisher = sequencer.create_publisher(MissionPhase, contract.MISSION_PHASE, RELIABLE)
+        assert wait_for(lambda: readiness.get(contract.NODE_READY)[-1].ready), readiness.get(contract.NODE_READY)
+        session = [
+            phase(0.0, Phase.IDLE, 0.0, 0),
+            phase(0.01, Phase.NAVIGATION, 0.01, 1),
+            phase(0.02, Phase.NAVIGATION, 0.01, 1),
+            phase(5.0, Phase.TRACKING, 5.0, 2),
+        ]
+        again = [phase(0.0, Phase.NAVIGATION, 0.0, 1), phase(3.0, Phase.TRACKING, 3.0, 2)]
+        for message in (*session, *again):
+            publisher.publish(message)
+        assert wait_for(lambda: monitor.sim_time == 3.0)
+    assert [(t["phase"], t["time"]) for t in monitor.history] == [
+        ("NAVIGATION", 0.01),
+        ("TRACKING", 5.0),
+        ("RESTART", 0.0),
+        ("NAVIGATION", 0.0),
+        ("TRACKING", 3.0),
+    ]
+    assert monitor.restarts == 1 and monitor.history[1]["reason"] == "TRACKING reason"
