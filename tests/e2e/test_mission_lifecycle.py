@@ -55,6 +55,17 @@ def kill_leftovers(out: Path) -> None:
             os.kill(pid, signal.SIGKILL)
 
 
+def read_until_progress_in(phase: str, mission: subprocess.Popen, seen: list[str]) -> bool:
+    """Read the mission's console (into `seen`) until a progress line (iauv_tools.launch.mission.follow,
+    every 2 s of wall time) says `phase`; False if it ends first. The summary at the end names every
+    phase too, and does not count."""
+    for line in mission.stderr:
+        seen.append(line)
+        if f" s  {phase} " in line and "RTF" in line:
+            return True
+    return False
+
+
 def start_mission(out: Path, *extra: str) -> subprocess.Popen:
     return subprocess.Popen(
         [IAUV, "mission", "--out", str(out), *extra],
@@ -184,18 +195,12 @@ def test_an_external_simulator_that_restarts_mid_run_is_followed_and_the_mission
     mission = start_mission(out, "--external-sim", "--sensors", "ideal")  # the stack composed in one process
     seen: list[str] = []
     try:
-        for line in mission.stderr:  # progress lines, every 2 s of wall time
-            seen.append(line)
-            if "TRACKING" in line:
-                break
+        assert read_until_progress_in("TRACKING", mission, seen), "".join(seen)[-3000:]
         assert mission.poll() is None, "".join(seen)[-3000:]
         stack = processes_naming("iauv_common/container", str(out))
         stop(simulator)
         simulator = start_external_simulator(tmp_path)
-        for line in mission.stderr:
-            seen.append(line)
-            if "POSITIONING" in line:  # well into the new session
-                break
+        assert read_until_progress_in("POSITIONING", mission, seen), "".join(seen)[-3000:]  # well into the new session
         after = processes_naming("iauv_common/container", str(out))
         _, rest = mission.communicate(timeout=900)
     finally:
