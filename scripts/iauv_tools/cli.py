@@ -229,7 +229,9 @@ def add_campaign(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--tls-ca", help="CA certificate of the cluster (tls://)")
     parser.add_argument("--tls-cert", help="this client's certificate (tls://)")
     parser.add_argument("--tls-key", help="this client's private key (tls://)")
-    parser.add_argument("--resume", action="store_true", help="keep the runs already finished in --out")
+    parser.add_argument(
+        "--resume", action="store_true", help="keep the runs already finished in --out (checked to be this spec's)"
+    )
     parser.add_argument(
         "--resume-from",
         metavar="TABLE",

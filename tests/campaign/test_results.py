@@ -1,6 +1,6 @@
 """Campaign results (iauv_tools.campaign.results): Wilson intervals, success per cell, why runs failed,
-rows of older campaigns judged again, the Parquet and CSV tables, and a published table's rows taken
-as finished runs."""
+rows of older campaigns judged again, the Parquet and CSV tables, a published table's rows taken as
+finished runs, and a folder's finished runs checked before --resume counts them."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from iauv_tools.campaign.results import (
     abort_reasons,
     adopt_finished_runs,
     cells,
+    check_finished_runs,
     collect_rows,
     pose_estimate_figures,
     read_any_table,
@@ -154,6 +155,25 @@ def test_a_row_that_is_not_one_of_the_campaigns_runs_is_refused_and_nothing_is_t
         adopt_finished_runs(tmp_path, campaign_runs(), rows, "report/results.csv")
     assert len(refused.value.problems) == 1 and "report/results.csv" in refused.value.problems[0]
     assert not (tmp_path / "runs").exists()
+
+
+def test_resume_refuses_a_folder_whose_finished_runs_are_another_campaigns(tmp_path: Path) -> None:
+    """check_finished_runs: the folder of a twin spec (same run ids, other settings) is refused, each run
+    named; the campaign's own runs pass, those from before mission_digest counted as unchecked."""
+    runs = campaign_runs()
+    for run, finished in zip(runs, published_rows(), strict=True):
+        folder = tmp_path / "runs" / f"{run['index']:04d}-{run['run_id']}"
+        folder.mkdir(parents=True)
+        (folder / "result.json").write_text(json.dumps(finished))
+    assert check_finished_runs(tmp_path, runs) == 1
+    twin = [r | {"config": {"parameters": {"control": {"gripper": {"balance_floor": 0.5}}}}} for r in runs]
+    with pytest.raises(ConfigurationError) as refused:
+        check_finished_runs(tmp_path, twin)
+    assert len(refused.value.problems) == 1 and "0000-r0/result.json" in refused.value.problems[0]
+    other_speed = [runs[0], runs[1] | {"variables": runs[1]["variables"] | {"speed": 0.2}}]
+    with pytest.raises(ConfigurationError) as refused:
+        check_finished_runs(tmp_path, other_speed)
+    assert "run r1 has other variables" in refused.value.problems[0]
 
 
 def test_target_6_counts_the_runs_within_each_figure_and_those_within_all_three() -> None:

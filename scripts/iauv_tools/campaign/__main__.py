@@ -24,7 +24,13 @@ from iauv_common.validation import ConfigurationError
 
 from iauv_tools.campaign.engine import EngineError, TlsFiles, local_cluster, remote_client
 from iauv_tools.campaign.report import write_campaign_report
-from iauv_tools.campaign.results import adopt_finished_runs, collect_rows, read_any_table, write_tables
+from iauv_tools.campaign.results import (
+    adopt_finished_runs,
+    check_finished_runs,
+    collect_rows,
+    read_any_table,
+    write_tables,
+)
 from iauv_tools.campaign.run import (
     RESULT,
     finished_result,
@@ -107,6 +113,18 @@ def run(arguments: argparse.Namespace) -> int:
         for problem in error.problems:
             print(f"{PROG}: {arguments.spec}: config: {problem}", file=sys.stderr)
         return 2
+    try:
+        unchecked = check_finished_runs(out, [r.as_dict() for r in runs])
+    except ConfigurationError as error:
+        for problem in error.problems:
+            print(f"{PROG}: --resume: {problem}", file=sys.stderr)
+        return fail(f"{out} holds runs that are not this campaign's: choose another --out")
+    if unchecked:
+        print(
+            f"[campaign] warning: {unchecked} runs finished in {out} carry no mission_digest (written before it "
+            "existed): that their missions had this spec's settings beside its variables is not checked",
+            flush=True,
+        )
     if arguments.resume_from:
         table = Path(arguments.resume_from)
         try:

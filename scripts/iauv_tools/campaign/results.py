@@ -18,7 +18,7 @@ import pyarrow.parquet
 from iauv_common.atomic_files import write_json_atomically
 from iauv_common.validation import ConfigurationError
 
-from iauv_tools.campaign.run import RESULT, mission_digest, run_directory, variable_columns
+from iauv_tools.campaign.run import RESULT, finished_result, mission_digest, run_directory, variable_columns
 from iauv_tools.campaign.success import shortfalls
 
 Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
@@ -80,6 +80,35 @@ def read_any_table(path: Path) -> list[dict[str, Any]]:
     return pyarrow.csv.read_csv(path, convert_options=options).to_pylist()
 
 
+def row_problem(row: dict[str, Any], run: dict[str, Any], source: str) -> str | None:
+    """Why `row` (from `source`) is not a row of `run`: its index, variables or mission digest are not
+    the run's; None when it is (a row without mission_digest, written before it existed, passes)."""
+    theirs = {k: v for k, v in row.items() if k.startswith("var_") and v is not None}  # null: not its variable
+    if row.get("index") != run["index"] or theirs != variable_columns(run["variables"]):
+        return f"{source}: run {run['run_id']} has other variables than this campaign's: {theirs}"
+    if row.get("mission_digest") not in (None, mission_digest(run)):
+        return f"{source}: run {run['run_id']}'s mission had other settings than this campaign's"
+    return None
+
+
+def check_finished_runs(out: Path, runs: list[dict[str, Any]]) -> int:
+    """Before --resume counts the runs finished in `out` as done: each one's row must be its run's
+    (row_problem), else ConfigurationError names each that is not (a folder of a twin spec, whose runs
+    have the same ids and other settings, say). Returns how many carry no mission_digest to check."""
+    problems, unchecked = [], 0
+    for run in runs:
+        row = finished_result(out, run)
+        if row is None:
+            continue
+        problem = row_problem(row, run, str(run_directory(out, run) / RESULT))
+        if problem:
+            problems.append(problem)
+        unchecked += row.get("mission_digest") is None
+    if problems:
+        raise ConfigurationError(problems)
+    return unchecked
+
+
 def adopt_finished_runs(
     out: Path, runs: list[dict[str, Any]], rows: list[dict[str, Any]], source: str
 ) -> tuple[int, int]:
@@ -88,20 +117,15 @@ def adopt_finished_runs(
     `imported_from` naming the table, so that --resume runs only the others. A run already finished in
     `out` keeps its own row. Returns how many rows were adopted and how many of those had no
     mission_digest to check (rows written before it existed). ConfigurationError (and nothing written)
-    names each row that is not one of `runs`: its id unknown, or its index, variables or mission digest
-    not the run's."""
+    names each row that is not one of `runs`: its id unknown, or not the run's (row_problem)."""
     by_id = {r["run_id"]: r for r in runs}
     problems = []
     for row in rows:
         run = by_id.get(row.get("run_id"))
         if run is None:
             problems.append(f"{source}: run {row.get('run_id')} is not one of this campaign's")
-            continue
-        theirs = {k: v for k, v in row.items() if k.startswith("var_") and v is not None}  # null: not its variable
-        if row.get("index") != run["index"] or theirs != variable_columns(run["variables"]):
-            problems.append(f"{source}: run {run['run_id']} has other variables than this campaign's: {theirs}")
-        elif row.get("mission_digest") not in (None, mission_digest(run)):
-            problems.append(f"{source}: run {run['run_id']}'s mission had other settings than this campaign's")
+        elif problem := row_problem(row, run, source):
+            problems.append(problem)
     if problems:
         raise ConfigurationError(problems)
     adopted = unchecked = 0
