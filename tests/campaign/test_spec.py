@@ -190,6 +190,7 @@ def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_
         ("reliability.yaml", "reliability_balanced_2hz.yaml"),
         ("latency.yaml", "latency_balanced_2hz.yaml"),
         ("model_one_at_a_time.yaml", "model_one_at_a_time_balanced_2hz.yaml"),
+        ("eyes_spread_1280x960.yaml", "eyes_spread_1280x960_balanced_2hz.yaml"),
     ],
 )
 def test_a_2hz_campaign_runs_its_plain_campaigns_missions_with_the_balance_and_faster_joints_only(
