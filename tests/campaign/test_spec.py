@@ -210,6 +210,21 @@ def test_a_2hz_campaign_runs_its_plain_campaigns_missions_with_the_balance_and_f
     assert control().arm.joint_bandwidth == 1.5 and control().gripper.balance_floor == 1.0  # the defaults
 
 
+def test_the_payload_campaign_runs_the_2hz_reliability_campaigns_missions_with_the_payload_feedforward_only() -> None:
+    """campaigns/reliability_balanced_2hz_payload.yaml is reliability_balanced_2hz.yaml with
+    vehicle.payload_feedforward on, which is off by default."""
+    faster, payload = (
+        yaml.safe_load((REPO / "campaigns" / n).read_text())
+        for n in ("reliability_balanced_2hz.yaml", "reliability_balanced_2hz_payload.yaml")
+    )
+    assert payload["grid"] == faster["grid"] and payload.get("draws") == faster.get("draws")
+    expected = copy.deepcopy(faster["config"])
+    assert "vehicle" not in expected["parameters"]["control"]
+    expected["parameters"]["control"]["vehicle"] = {"payload_feedforward": True}
+    assert payload["config"] == expected
+    assert not control().vehicle.payload_feedforward  # the default
+
+
 def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_markers_and_camera_only() -> None:
     """campaigns/eyes_spread.yaml differs from eyes.yaml in the markers' positions and the camera's field
     of view only, and its markers stay on the object: the top four on its top face, the side four on its
