@@ -135,8 +135,14 @@ def test_a_reader_of_the_phases_the_publisher_cannot_serve_does_not_hold_the_sta
     assert wait_for(lambda: "transient_local_reader" in shown())
     for name in PARTICIPANTS:
         world.say_ready(name, True)
-    assert wait_for(lambda: recorder.get(contract.STACK_READY)[-1].ready), recorder.get(contract.STACK_READY)[-1]
+    assert wait_for(lambda: stack_said_ready(recorder)), recorder.get(contract.STACK_READY)[-1:]
     assert never.get_publisher_count() == 0
+
+
+def stack_said_ready(recorder: Recorder) -> bool:
+    """Whether the latest stack/ready the recorder got says ready (False before it got any)."""
+    said = recorder.get(contract.STACK_READY)
+    return bool(said) and said[-1].ready
 
 
 def ready_and_ticking(sequencer: Sequencer, world: World, recorder: Recorder, ticks: int) -> None:
