@@ -131,8 +131,8 @@ def test_a_reader_of_the_phases_the_publisher_cannot_serve_does_not_hold_the_sta
     h, sequencer, world, recorder = stack
     reader = h.add(Node("transient_local_reader", namespace="iauv", context=h.context))
     never = reader.create_subscription(MissionPhase, contract.MISSION_PHASE, lambda _: None, LATCHED)
-    shown = lambda: [r.node_name for r in sequencer.get_subscriptions_info_by_topic(sequencer.phase_pub.topic_name)]  # noqa: E731
-    assert wait_for(lambda: "transient_local_reader" in shown())
+    readers = sequencer.get_subscriptions_info_by_topic
+    assert wait_for(lambda: "transient_local_reader" in [r.node_name for r in readers(sequencer.phase_pub.topic_name)])
     for name in PARTICIPANTS:
         world.say_ready(name, True)
     assert wait_for(lambda: stack_said_ready(recorder)), recorder.get(contract.STACK_READY)[-1:]
