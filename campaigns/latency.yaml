@@ -11,4 +11,9 @@ grid:
   seed: [1, 2, 3, 4]
 config:
   parameters:
+    # The paper's even grip and 1.5 Hz joints, the defaults up to 0.25 m/s when this campaign's report
+    # ran; the defaults are now the grip's balance and 2 Hz joints (docs/results.md, "The grip's balance").
+    control:
+      gripper: {balance_floor: 1.0}
+      arm: {joint_bandwidth: 1.5}
     simulator: {actuation_delay: 1}

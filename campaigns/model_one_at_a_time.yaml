@@ -19,3 +19,10 @@ cases:
   - {added_mass: 1.2}
   - {contact_stiffness: 1.0}
   - {contact_stiffness: 20.0}
+# The paper's even grip and 1.5 Hz joints, the defaults up to 0.25 m/s when this campaign's report
+# ran; the defaults are now the grip's balance and 2 Hz joints (docs/results.md, "The grip's balance").
+config:
+  parameters:
+    control:
+      gripper: {balance_floor: 1.0}
+      arm: {joint_bandwidth: 1.5}

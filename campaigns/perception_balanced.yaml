@@ -21,3 +21,4 @@ config:
         camera: {pixel_noise_sigma: 5.0, attenuation: true}
     control:
       gripper: {balance_floor: 0.65}
+      arm: {joint_bandwidth: 1.5}   # the default when this campaign's report ran (2 Hz now)

@@ -14,3 +14,10 @@ draws:
   seed: 15
   current_speed: [0.0, 0.1]
   current_direction: [0.0, 6.283185307179586]
+# The paper's even grip and 1.5 Hz joints, the defaults up to 0.25 m/s when this campaign's report
+# ran; the defaults are now the grip's balance and 2 Hz joints (docs/results.md, "The grip's balance").
+config:
+  parameters:
+    control:
+      gripper: {balance_floor: 1.0}
+      arm: {joint_bandwidth: 1.5}

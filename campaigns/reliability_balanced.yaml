@@ -18,3 +18,4 @@ config:
   parameters:
     control:
       gripper: {balance_floor: 0.65}
+      arm: {joint_bandwidth: 1.5}   # the default when this campaign's report ran (2 Hz now)

@@ -196,18 +196,19 @@ def test_a_balanced_campaign_runs_its_plain_campaigns_missions_with_the_balance_
 def test_a_2hz_campaign_runs_its_plain_campaigns_missions_with_the_balance_and_faster_joints_only(
     plain_spec: str, faster_spec: str
 ) -> None:
-    """Each *_balanced_2hz.yaml copies its plain campaign's runs with the settings that meet target 4:
-    the grip's balance (floor 0.65) and the joint PIDs at 2 Hz, the only difference."""
+    """Each *_balanced_2hz.yaml copies its plain campaign's runs with the settings that meet target 4,
+    the defaults now: the grip's balance (floor 0.65) and the joint PIDs at 2 Hz, where the plain one
+    pins the paper's even grip and the 1.5 Hz joints it ran with; that is the only difference."""
     plain, faster = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in (plain_spec, faster_spec))
     assert faster["grid"] == plain["grid"] and faster.get("draws") == plain.get("draws")
     assert faster.get("cases") == plain.get("cases")
-    expected = copy.deepcopy(plain.get("config", {}))
-    settings = expected.setdefault("parameters", {}).setdefault("control", {})
-    assert "gripper" not in settings and "arm" not in settings
+    expected = copy.deepcopy(plain["config"])
+    settings = expected["parameters"]["control"]
+    assert settings["gripper"] == {"balance_floor": 1.0} and settings["arm"] == {"joint_bandwidth": 1.5}
     settings["gripper"] = {"balance_floor": 0.65}
     settings["arm"] = {"joint_bandwidth": 2.0}
     assert faster["config"] == expected
-    assert control().arm.joint_bandwidth == 1.5 and control().gripper.balance_floor == 1.0  # the defaults
+    assert control().arm.joint_bandwidth == 2.0 and control().gripper.balance_floor == 0.65  # the defaults
 
 
 def test_the_payload_campaign_runs_the_2hz_reliability_campaigns_missions_with_the_payload_feedforward_only() -> None:
@@ -230,8 +231,10 @@ def test_the_spread_eyes_campaign_runs_the_eyes_campaigns_missions_with_its_mark
     of view only, and its markers stay on the object: the top four on its top face, the side four on its
     lateral surface, each disk whole."""
     plain, spread = (yaml.safe_load((REPO / "campaigns" / n).read_text()) for n in ("eyes.yaml", "eyes_spread.yaml"))
-    assert spread["grid"] == plain["grid"] and "config" not in plain
+    assert spread["grid"] == plain["grid"] and list(plain["config"]["parameters"]) == ["control"]
     parameters = spread["config"]["parameters"]
+    assert set(parameters) == {"control", "object", "simulator"}
+    assert parameters["control"] == plain["config"]["parameters"]["control"]
     assert parameters["simulator"] == {"sensors": {"camera": {"horizontal_fov": pytest.approx(np.radians(50.0))}}}
     assert list(parameters["object"]["object"]) == ["markers"]
     assert list(parameters["object"]["object"]["markers"]) == ["positions"]

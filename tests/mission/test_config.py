@@ -24,7 +24,7 @@ def test_above_the_design_speed_the_balance_floor_that_applies_is_checked() -> N
         sequencer(
             reference={"cruise_speed": 0.4}, above_design_speed={"balance_floor": 0.6}, phases={"grip_fraction": 0.6}
         )
-    assert (
-        sequencer(reference={"cruise_speed": 0.25}, above_design_speed={"balance_floor": 0.6}).gripper.balance_floor
-        == 1.0
+    at_design_speed = sequencer(
+        reference={"cruise_speed": 0.25}, gripper={"balance_floor": 1.0}, above_design_speed={"balance_floor": 0.6}
     )
+    assert at_design_speed.gripper.balance_floor == 1.0

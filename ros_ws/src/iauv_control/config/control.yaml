@@ -95,12 +95,15 @@
       null_space_gain: 0.5        # manipulability gradient
       joint_limit_gain: 0.5       # joint-range gradient (keeps the redundancy away from the limits)
       max_joint_speed: 1.5        # [rad/s]
-      # Joint PIDs (eq 32), scaled by the joint-space inertia M_ii(q) (with the rotors' 0.061 kg m^2) for a
-      # bandwidth of 1.5 Hz and damping 0.8; the integral limit bounds the torque the integral may hold.
-      # At 2-3 Hz the pitch-plane joints (2, 4, 6) limit-cycle with the vehicle's pitch through the
-      # drives' torque rate limits (measured at rest: joint 6 std 0.026 rad at 2 Hz, 0.15 rad at 3 Hz;
-      # 0.003 rad at 1.5 Hz).
-      joint_bandwidth: 1.5        # [Hz]
+      # Joint PIDs (eq 32), scaled by the joint-space inertia M(q) (with the rotors' 0.061 kg m^2) for a
+      # bandwidth of 2 Hz and damping 0.8; the integral limit bounds the torque the integral may hold.
+      # At 1.5 Hz the flange lagged 3-5 cm as the fingers closed on a turned or moved object and 10 of
+      # target 4's 40 murky-water missions failed; at 2 Hz all 40 succeeded, and so did the 300 of
+      # target 1, the 320 of target 3 and the 12 of the latency campaign (docs/results.md, "The grip's
+      # balance"). With the gains from each joint's own M_ii (joint_gain_inertia: diagonal) the
+      # pitch-plane joints (2, 4, 6) limit-cycled at 2-3 Hz with the vehicle's pitch through the drives'
+      # torque rate limits (at rest: joint 6 std 0.026 rad at 2 Hz, 0.15 rad at 3 Hz; 0.003 rad at 1.5 Hz).
+      joint_bandwidth: 2.0        # [Hz]
       # Beyond eq 32: feed the reference's inertial torque M(q) qddot_r forward (M from the URDF, in air;
       # the links' added mass makes the true inertia larger). Without it the PIDs lag 2-4 cm at the palm
       # while the hand follows the object past the vehicle at 0.25 m/s.
@@ -112,7 +115,7 @@
       # sag 0.2 rad, and it oscillated at 0.4 Hz with the object in the hand.
       joint_inertia_floor: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3]
       # The gains from the whole joint-space inertia, K = J w^2 with J = M(q) + armature (raised to the
-      # floor on its diagonal): every mode of the arm's joints then closes at the 1.5 Hz above. From
+      # floor on its diagonal): every mode of the arm's joints then closes at the 2 Hz above. From
       # its diagonal alone (each joint's own M_ii, "diagonal": the gains of every campaign in
       # docs/results.md run before commit fdcc5f0) the coupled modes close between 0.9 and 7 Hz at the
       # rest pose, and one control period of actuation delay (a free-running world's, or
@@ -124,7 +127,7 @@
       # Beyond the paper: the measured palm's position error integrated into the CLIK's goal
       # (iauv_control.palm_correction). The joint PIDs leave the palm ~1 cm from its reference while it
       # follows the object past the vehicle, and the hand closed that far off the object's axis. A time
-      # constant of 0.5 s, well below the joints' 1.5 Hz; up to 5 cm.
+      # constant of 0.5 s, well below the joints' 2 Hz; up to 5 cm.
       palm_correction_gain: 2.0   # [1/s]
       palm_correction_limit: 0.05 # [m]
       # Trajectories (eqs 21-23): durations of the blends towards each phase's goal [s]
@@ -173,18 +176,21 @@
       # balance (iauv_control.grip_balance, no share below this floor): equal forces push an object
       # gripped off its axis towards the widest gap between the fingers. 1 presses all with the grip, as
       # the paper does. Below 1 it must exceed the sequencer's grip_fraction (0.6), or a finger at its
-      # floor would never count as gripping; docs/results.md ("The grip's balance") measured 0.65, which
-      # is not the default until the reliability campaign has run with it.
-      balance_floor: 1.0
+      # floor would never count as gripping. With the paper's even grip the fingers crept round an object
+      # gripped off its axis and a grasp a little off (murky water, a turned object) slipped; 0.65 stops
+      # the creep (docs/results.md, "The grip's balance").
+      balance_floor: 0.65
 
     # Above reference.grasp_design_speed these replace arm.joint_bandwidth, arm.max_joint_speed,
-    # arm.safety_height and gripper.balance_floor (up to it every mission computes what the paper's
-    # speeds were validated with). At 0.35 m/s with the arm's own 1.5 Hz and 1.5 rad/s, 3 of 40 noisy
-    # positionings never held the alignment (the hand 1.5-6 cm off its reference as it followed the
-    # object) and 1 grasp slipped in the lift; at 0.4 m/s (seed 1) 2 Hz alone timed out in the grasp
-    # and 1.9 rad/s alone in the positioning. With both, the 2 Hz joints did not limit-cycle (the gains
-    # from the whole M(q): 0.6 cm rms once COMPLETED), and the balance held the grasps that slipped with
-    # the paper's even grip (docs/results.md, "Above the paper's speed").
+    # arm.safety_height and gripper.balance_floor, so that the faster speeds keep what they were
+    # validated with whatever the arm and the grip are set to up to it (the 2 Hz joints and the
+    # balance were this block's before they became the arm's and the grip's own). At 0.35 m/s with
+    # the 1.5 Hz and 1.5 rad/s of that time, 3 of 40 noisy positionings never held the alignment (the
+    # hand 1.5-6 cm off its reference as it followed the object) and 1 grasp slipped in the lift; at
+    # 0.4 m/s (seed 1) 2 Hz alone timed out in the grasp and 1.9 rad/s alone in the positioning. With
+    # both, the 2 Hz joints did not limit-cycle (the gains from the whole M(q): 0.6 cm rms once
+    # COMPLETED), and the balance held the grasps that slipped with the paper's even grip
+    # (docs/results.md, "Above the paper's speed").
     above_design_speed:
       joint_bandwidth: 2.0        # [Hz]
       max_joint_speed: 1.9        # [rad/s]

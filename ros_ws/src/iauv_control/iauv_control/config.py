@@ -259,8 +259,8 @@ class Gripper(Schema):
 
 class AboveDesignSpeed(Schema):
     """What the arm and the grip take instead of their own values when the cruise speed is above
-    reference.grasp_design_speed (ControlParameters puts them in place): up to it every mission
-    computes what the paper's speeds were validated with."""
+    reference.grasp_design_speed (ControlParameters puts them in place): the faster speeds keep the
+    settings they were validated with whatever arm and gripper say for the paper's speeds."""
 
     joint_bandwidth: float = field("replaces arm.joint_bandwidth", "Hz", gt=0.0)
     max_joint_speed: float = field("replaces arm.max_joint_speed", "rad/s", gt=0.0)
