@@ -160,6 +160,38 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
     ]
 
 
+# The campaigns whose reports ran at the paper's speeds before the grip's balance and the 2 Hz joints
+# became the defaults there (782a2f8), and what they ran with instead.
+EVEN_GRIP_AND_1_5_HZ = {"gripper": {"balance_floor": 1.0}, "arm": {"joint_bandwidth": 1.5}}
+PINNED_BEFORE_THE_DEFAULTS = {
+    **dict.fromkeys(
+        [
+            "reliability.yaml",
+            "model.yaml",
+            "model_one_at_a_time.yaml",
+            "perception.yaml",
+            "latency.yaml",
+            "eyes.yaml",
+            "eyes_spread.yaml",
+            "eyes_spread_1280x960.yaml",
+        ],
+        EVEN_GRIP_AND_1_5_HZ,
+    ),
+    "reliability_balanced.yaml": {"gripper": {"balance_floor": 0.65}, "arm": {"joint_bandwidth": 1.5}},
+    "perception_balanced.yaml": {"gripper": {"balance_floor": 0.65}, "arm": {"joint_bandwidth": 1.5}},
+}
+
+
+@pytest.mark.parametrize("spec", sorted(PINNED_BEFORE_THE_DEFAULTS))
+def test_a_campaign_whose_report_ran_before_todays_defaults_pins_the_settings_it_ran_with(spec: str) -> None:
+    """So that `scripts/iauv campaign campaigns/SPEC` still reproduces its report: its run's control
+    settings are those the report's runs had (the README, "Campaigns"), not today's defaults."""
+    control_settings = yaml.safe_load((REPO / "campaigns" / spec).read_text())["config"]["parameters"]["control"]
+    assert control_settings == PINNED_BEFORE_THE_DEFAULTS[spec]
+    today = control()
+    assert (today.arm.joint_bandwidth, today.gripper.balance_floor) == (2.0, 0.65)
+
+
 @pytest.mark.parametrize(
     ("plain_spec", "balanced_spec", "block"),
     [
