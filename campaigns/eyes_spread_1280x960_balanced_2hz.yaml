@@ -1,8 +1,8 @@
 # Better eyes (issue 15, target 6) with the configuration that meets target 4: campaigns/eyes_spread_1280x960.yaml's
 # 40 missions (the same ids: its spread markers, its 50 degree field of view and 1280 x 960 pixels) with the
 # grip's balance on (gripper.balance_floor 0.65) and the arm's joint PIDs at 2 Hz (arm.joint_bandwidth 2.0
-# instead of 1.5), as campaigns/reliability_balanced_2hz.yaml has them, so that the two compare run by run
-# before these settings become the default at the paper's speeds.
+# instead of 1.5), as campaigns/reliability_balanced_2hz.yaml has them, so that the two compare run by run;
+# these settings are the defaults at the paper's speeds since 782a2f8, set here explicitly.
 # `scripts/iauv campaign campaigns/eyes_spread_1280x960_balanced_2hz.yaml`
 name: eyes_spread_1280x960_balanced_2hz
 grid:

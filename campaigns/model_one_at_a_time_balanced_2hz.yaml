@@ -1,8 +1,8 @@
 # A robot that is not its model (issue 15, target 3) with the configuration that meets target 4: the
 # grip's balance on (gripper.balance_floor 0.65) and the arm's joint PIDs at 2 Hz (arm.joint_bandwidth
 # 2.0 instead of 1.5), as campaigns/reliability_balanced_2hz.yaml has them. The same 320 missions as
-# campaigns/model_one_at_a_time.yaml (the same ids), so that the two compare run by run before these
-# settings become the default at the paper's speeds. Some 2 hours with 2 workers on 2 cores of the
+# campaigns/model_one_at_a_time.yaml (the same ids), so that the two compare run by run; these settings
+# are the defaults at the paper's speeds since 782a2f8, set here explicitly. Some 2 hours with 2 workers on 2 cores of the
 # faster kind (35 s a mission), 4.5 on the slower.
 # `scripts/iauv campaign campaigns/model_one_at_a_time_balanced_2hz.yaml`
 name: model_one_at_a_time_balanced_2hz

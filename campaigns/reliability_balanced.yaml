@@ -1,6 +1,6 @@
 # Reliability at the paper's speeds (issue 15, target 1) with the grip's balance on (gripper.balance_floor
 # 0.65, iauv_control.grip_balance): the same 300 missions as campaigns/reliability.yaml, which ran with
-# the paper's even grip, so that the two compare run by run before the balance becomes the default. Some
+# the paper's even grip, so that the two compare run by run (the balance is the default since 782a2f8). Some
 # 4 hours with 2 workers on 2 cores; the runs go seed by seed, so a campaign stopped early (Ctrl-C;
 # `--resume` goes on) still spans every speed and current.
 # `scripts/iauv campaign campaigns/reliability_balanced.yaml`

@@ -2,9 +2,9 @@
 # grip's balance on (gripper.balance_floor 0.65) and the arm's joint PIDs at 2 Hz (arm.joint_bandwidth 2.0
 # instead of 1.5), as campaigns/perception_balanced_2hz.yaml has them and as above_design_speed has
 # them above 0.25 m/s. The same 300 missions as campaigns/reliability.yaml (the same ids), so that the
-# two compare run by run before these settings become the default at the paper's speeds. Some 4 hours
-# with 2 workers on 2 cores; the runs go seed by seed, so a campaign stopped early (Ctrl-C; `--resume`
-# goes on) still spans every speed and current.
+# two compare run by run; these settings are the defaults at the paper's speeds since 782a2f8, set here
+# explicitly. Some 4 hours with 2 workers on 2 cores; the runs go seed by seed, so a campaign stopped
+# early (Ctrl-C; `--resume` goes on) still spans every speed and current.
 # `scripts/iauv campaign campaigns/reliability_balanced_2hz.yaml`
 name: reliability_balanced_2hz
 grid:
