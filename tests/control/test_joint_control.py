@@ -1,6 +1,7 @@
 """The arm's joint PIDs (eq 32): gains from the joint-space inertia, the floor, the saturation, the
 integral's bound, and what the whole M(q) buys over its diagonal: every mode of the joints at the
-designed bandwidth, and a loop that one or two control periods of actuation delay leave stable."""
+designed bandwidth, and a loop that a control period of actuation delay leaves stable (two at 1.5 Hz,
+one at the default 2 Hz)."""
 
 from __future__ import annotations
 
@@ -80,15 +81,17 @@ def closed_loop_modes(mass: np.ndarray, gains: JointPidGains) -> np.ndarray:
 
 @pytest.mark.parametrize("pose", sorted(POSES))
 def test_matrix_gains_close_every_mode_of_the_joints_at_the_designed_bandwidth(model: RobotModel, pose: str) -> None:
-    """Without the floor, every mode of the seven coupled joints has the designed 1.5 Hz and damping
-    0.8; the diagonal's gains put the coupled modes far from it (the fastest above three times it)."""
+    """Without the floor, every mode of the seven coupled joints has the designed bandwidth
+    (arm.joint_bandwidth, 2 Hz) and damping 0.8; the diagonal's gains put the coupled modes far from it
+    (the fastest above three times it)."""
     gains = dataclasses.replace(control().arm.joint_gains(), inertia_floor=(0.0,) * 7)
+    assert (gains.bandwidth, gains.damping_ratio) == (2.0, 0.8)
     mass = arm_inertia(model, POSES[pose])
     modes = closed_loop_modes(mass, gains)
-    assert np.abs(modes) / (2.0 * np.pi) == pytest.approx(np.full(14, 1.5), rel=1e-6)
+    assert np.abs(modes) / (2.0 * np.pi) == pytest.approx(np.full(14, 2.0), rel=1e-6)
     assert -modes.real / np.abs(modes) == pytest.approx(np.full(14, 0.8), rel=1e-6)
     diagonal = closed_loop_modes(mass, dataclasses.replace(gains, inertia="diagonal"))
-    assert np.max(np.abs(diagonal)) / (2.0 * np.pi) > 3.0 * 1.5
+    assert np.max(np.abs(diagonal)) / (2.0 * np.pi) > 3.0 * 2.0
 
 
 def delayed_loop_error(mass: np.ndarray, gains: JointPidGains, delay: int, seconds: float = 4.0) -> float:
@@ -110,11 +113,27 @@ def delayed_loop_error(mass: np.ndarray, gains: JointPidGains, delay: int, secon
     return max(errors[-round(1.0 / PERIOD) :])
 
 
-@pytest.mark.parametrize("delay", [0, 1, 2])
+@pytest.mark.parametrize("delay", [0, 1])
 @pytest.mark.parametrize("pose", sorted(POSES))
 def test_matrix_gains_keep_the_joints_stable_under_actuation_delay(model: RobotModel, pose: str, delay: int) -> None:
     """The shipped gains (with the wrist roll's floor): an error of 0.01 rad on every joint has fallen
-    below a tenth of itself within 3 s, also when each torque acts one or two periods late."""
+    below a tenth of itself within 3 s, also when each torque acts a period late."""
     gains = control().arm.joint_gains()
     assert gains.inertia == "matrix"
     assert delayed_loop_error(arm_inertia(model, POSES[pose]), gains, delay) < 0.001
+
+
+@pytest.mark.parametrize("pose", sorted(POSES))
+def test_two_periods_of_delay_are_held_by_1_5_hz_joints_and_not_by_the_2_hz_default(
+    model: RobotModel, pose: str
+) -> None:
+    """What the 2 Hz default gives up (docs/results.md, "What limits it"): with each torque two periods
+    late the rigid arm settles at 1.5 Hz and diverges at 2 Hz: the wrist roll's floor (0.3 kg m^2,
+    four times the 0.07 kg m^2 the joint moves with its rotor) makes its loop the fastest, and without the
+    floor 2 Hz holds two periods too. The fingers' force loop already held
+    only one period, so a grasp held one period of latency before and does now."""
+    shipped = control().arm.joint_gains()
+    assert shipped.bandwidth == 2.0
+    mass = arm_inertia(model, POSES[pose])
+    assert delayed_loop_error(mass, dataclasses.replace(shipped, bandwidth=1.5), 2) < 0.001
+    assert delayed_loop_error(mass, shipped, 2) > 0.01

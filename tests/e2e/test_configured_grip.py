@@ -1,7 +1,9 @@
 """A --config reaches every node that uses a value (issue 12): with the gripper's force setpoint at 12 N
 and the grip fraction at 0.9, the sequencer's grip test waits for 0.9 × 12 N, which the 12 N grip gives,
 so the mission goes on to LIFTING (when the sequencer kept the package default, 0.9 × 15 N = 13.5 N, it
-never came and GRASPING timed out)."""
+never came and GRASPING timed out). The paper's even grip (balance_floor 1.0): every finger presses
+with the whole grip, and a grip fraction of 0.9 is above the default balance's floor, which the mission
+refuses (tests/launch/test_mission_config.py)."""
 
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ pytestmark = [pytest.mark.process, pytest.mark.e2e]
 CONFIG = """
 mission: {post_completion_time: 0.5}
 parameters:
-  control: {gripper: {force_setpoint: 12.0}}
+  control: {gripper: {force_setpoint: 12.0, balance_floor: 1.0}}
   sequencer: {phases: {grip_fraction: 0.9}}
 """
 

@@ -94,7 +94,11 @@ def mission_parameters(tmp_path: Path, override: dict) -> list[str]:
 
 @pytest.fixture
 def stack(tmp_path: Path) -> Iterator[tuple[Harness, Sequencer, World, Recorder]]:
-    override = {"control": {"gripper": {"force_setpoint": 12.0}}, "sequencer": {"phases": {"grip_fraction": 0.9}}}
+    # the paper's even grip, so that the grip fraction may be 0.9 (above the balance's floor)
+    override = {
+        "control": {"gripper": {"force_setpoint": 12.0, "balance_floor": 1.0}},
+        "sequencer": {"phases": {"grip_fraction": 0.9}},
+    }
     with harness() as h:
         options = {"context": h.context, "namespace": "iauv"}
         world = h.add(World(**options))

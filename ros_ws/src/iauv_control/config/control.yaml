@@ -103,6 +103,8 @@
       # balance"). With the gains from each joint's own M_ii (joint_gain_inertia: diagonal) the
       # pitch-plane joints (2, 4, 6) limit-cycled at 2-3 Hz with the vehicle's pitch through the drives'
       # torque rate limits (at rest: joint 6 std 0.026 rad at 2 Hz, 0.15 rad at 3 Hz; 0.003 rad at 1.5 Hz).
+      # The price: the rigid arm holds one control period of actuation delay at 2 Hz, two at 1.5 Hz (the
+      # wrist roll's floor below; tests/control/test_joint_control.py).
       joint_bandwidth: 2.0        # [Hz]
       # Beyond eq 32: feed the reference's inertial torque M(q) qddot_r forward (M from the URDF, in air;
       # the links' added mass makes the true inertia larger). Without it the PIDs lag 2-4 cm at the palm
