@@ -163,6 +163,7 @@ def test_only_selects_the_runs_with_the_values_given_and_names_a_bad_selection()
 # The campaigns whose reports ran at the paper's speeds before the grip's balance and the 2 Hz joints
 # became the defaults there (782a2f8), and what they ran with instead.
 EVEN_GRIP_AND_1_5_HZ = {"gripper": {"balance_floor": 1.0}, "arm": {"joint_bandwidth": 1.5}}
+BALANCE_AND_1_5_HZ = {"gripper": {"balance_floor": 0.65}, "arm": {"joint_bandwidth": 1.5}}
 PINNED_BEFORE_THE_DEFAULTS = {
     **dict.fromkeys(
         [
@@ -177,8 +178,7 @@ PINNED_BEFORE_THE_DEFAULTS = {
         ],
         EVEN_GRIP_AND_1_5_HZ,
     ),
-    "reliability_balanced.yaml": {"gripper": {"balance_floor": 0.65}, "arm": {"joint_bandwidth": 1.5}},
-    "perception_balanced.yaml": {"gripper": {"balance_floor": 0.65}, "arm": {"joint_bandwidth": 1.5}},
+    **dict.fromkeys(["reliability_balanced.yaml", "perception_balanced.yaml"], BALANCE_AND_1_5_HZ),
 }
 
 

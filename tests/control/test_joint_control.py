@@ -128,10 +128,10 @@ def test_two_periods_of_delay_are_held_by_1_5_hz_joints_and_not_by_the_2_hz_defa
     model: RobotModel, pose: str
 ) -> None:
     """What the 2 Hz default gives up (docs/results.md, "What limits it"): with each torque two periods
-    late the rigid arm settles at 1.5 Hz and diverges at 2 Hz: the wrist roll's floor (0.3 kg m^2,
-    four times the 0.07 kg m^2 the joint moves with its rotor) makes its loop the fastest, and without the
-    floor 2 Hz holds two periods too. The fingers' force loop already held
-    only one period, so a grasp held one period of latency before and does now."""
+    late the rigid arm settles at 1.5 Hz and diverges at 2 Hz: the wrist roll's floor (0.3 kg m^2, four
+    times the 0.07 kg m^2 the joint moves with its rotor) makes its loop the fastest, and without the
+    floor 2 Hz holds two periods too. The fingers' force loop already held only one period, so a grasp
+    held one period of latency before and does now."""
     shipped = control().arm.joint_gains()
     assert shipped.bandwidth == 2.0
     mass = arm_inertia(model, POSES[pose])
