@@ -10,7 +10,9 @@
   <maintainer email="maintainers@iauv-stack.org">I-AUV stack maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <build_depend>rcl</build_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl</exec_depend>
   <exec_depend>iauv_msgs</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>

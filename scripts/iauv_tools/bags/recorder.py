@@ -3,11 +3,13 @@
 The recorder subscribes to each topic with a QoS that matches every publisher (reliable only if all
 of them are, transient local if any is), picks up topics that appear later (the graph is polled twice
 a second on the steady clock, so that the first half second of sim time is not lost waiting for a
-/clock), and writes the serialized messages as received (raw subscriptions: nothing is deserialised),
-stamped with its ROS clock (sim time with --use-sim-time). It spins the lean executor and takes every
-message a wait finds. A chunk is written and metadata.yaml rewritten at least every --chunk-seconds;
-SIGINT and SIGTERM close the bag properly; a full disk (or a quota, or a file size limit) ends the
-recording with exit status 3.
+/clock), and writes the serialized messages as received (nothing is deserialised), stamped with its
+ROS clock (the sim time of /clock with --use-sim-time). The messages never reach Python: the data path
+(iauv_common.ros._serialized_recording.ChunkRecorder) takes them on its own thread, in C++ on rcl, and
+lays them out in MCAP chunks; this node writes the finished chunks (every WRITE_PERIOD_S or
+--chunk-seconds, the shorter), and at least every --chunk-seconds cuts the chunk in progress, writes
+it and rewrites metadata.yaml. SIGINT and SIGTERM close the bag properly; a full disk (or a quota, or
+a file size limit) ends the recording with exit status 3.
 
 With --ready-namespace NS it takes part in the stack's start-up handshake (docs/interfaces.md,
 "Start-up"): it publishes on NS/stack/node_ready that it is ready once it is subscribed, and matched, to
@@ -28,7 +30,8 @@ from pathlib import Path
 
 import rclpy
 from iauv_common import contract
-from iauv_common.message_definitions import known
+from iauv_common.message_definitions import known, stack_typestore
+from iauv_common.ros._serialized_recording import ChunkRecorder
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER
@@ -38,11 +41,14 @@ from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from iauv_msgs.msg import Readiness, SimulatorInfo
+from iauv_tools.bags.mcap_file import BuiltChunk
 from iauv_tools.bags.writer import BagWriter, NoRoomError, QosDict
 from iauv_tools.cli import build_parser
 
 SKIP = set(contract.ROS_HOUSEKEEPING)  # as ros2 bag record leaves them out
 DISK_FULL = 3  # exit status
+# [s] how often finished chunks are written: at 37 MB/s (`scripts/iauv bench bags`) 4 chunks wait at most.
+WRITE_PERIOD_S = 0.1
 
 
 def offered_qos(node: LeanNode, topic: str) -> tuple[QoSProfile, list[QosDict]]:
@@ -85,6 +91,14 @@ def message_class(msgtype: str) -> type:
     return getattr(importlib.import_module(f"{package}.{kind}"), name)
 
 
+def type_support(msgtype: str) -> object:
+    """The C type support (a capsule) of a ROS type name, from its Python class, as rclpy subscribes
+    with it."""
+    python_class = message_class(msgtype)
+    python_class.__class__.__import_type_support__()
+    return python_class._TYPE_SUPPORT
+
+
 class Recorder(LeanNode):
     def __init__(
         self,
@@ -94,16 +108,25 @@ class Recorder(LeanNode):
         exclude: str | None,
         chunk_seconds: float,
         ready_namespace: str | None = None,
+        use_sim_time: bool = False,
     ) -> None:
         super().__init__("recorder", namespace="iauv_tools")
         self.bag = BagWriter(output)
+        # The message definitions, built now (0.1 s of CPU), not when the first topic appears: that
+        # topic's subscription is then made as soon as it is discovered.
+        stack_typestore()
         self.topics = set(topics)
         self.record_all = record_all
         self.exclude = re.compile(exclude) if exclude else None
         self.chunk_seconds = chunk_seconds
         self.channels: dict[str, int] = {}
-        self.subscriptions_by_topic: dict[str, object] = {}
         self.unknown: set[str] = set()
+        self.data_path = ChunkRecorder(
+            self.context.handle.pointer,
+            self.handle.pointer,
+            self.bag.chunk_size,
+            clock_type_support=type_support("rosgraph_msgs/msg/Clock") if use_sim_time else None,
+        )
         self.last_flush = time.monotonic()
         self.closed = False
         self.disk_full = False
@@ -125,6 +148,8 @@ class Recorder(LeanNode):
         # first half second of the simulation would be lost.
         self.create_timer(0.5, self.discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.create_timer(0.05, self.poll_readiness, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        write_period = min(WRITE_PERIOD_S, chunk_seconds)
+        self.create_timer(write_period, self.write_chunks, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def wanted(self, topic: str) -> bool:
         if topic in SKIP or (self.exclude and self.exclude.search(topic)):
@@ -150,12 +175,13 @@ class Recorder(LeanNode):
             except NoRoomError as error:
                 self.no_room(error)
                 return
-            self.subscriptions_by_topic[topic] = self.create_subscription(
-                message_class(msgtype),
+            self.data_path.subscribe(
+                self.channels[topic],
                 topic,
-                lambda data, c=self.channels[topic]: self.store(c, data),
-                profile,
-                raw=True,
+                type_support(msgtype),
+                reliable=profile.reliability == ReliabilityPolicy.RELIABLE,
+                transient_local=profile.durability == DurabilityPolicy.TRANSIENT_LOCAL,
+                depth=profile.depth,
             )
 
     # -- the handshake -------------------------------------------------------------------------------
@@ -185,9 +211,7 @@ class Recorder(LeanNode):
             for topic in sorted(expected | self.announced)
             if self.wanted(topic)
             and topic not in self.unknown
-            and (
-                topic not in self.subscriptions_by_topic or not self.subscriptions_by_topic[topic].get_publisher_count()
-            )
+            and (topic not in self.channels or not self.data_path.publisher_count(self.channels[topic]))
         ]
 
     def poll_readiness(self) -> None:
@@ -211,12 +235,18 @@ class Recorder(LeanNode):
         self.ready_pub.publish(message)
 
     # -- writing -------------------------------------------------------------------------------------
-    def store(self, channel: int, data: bytes) -> None:
+    def write_chunks(self) -> None:
+        """Write the chunks the data path has finished; every --chunk-seconds also the chunk in
+        progress, and rewrite metadata.yaml."""
         if self.closed:
             return
+        flush = time.monotonic() - self.last_flush >= self.chunk_seconds
+        if flush:
+            self.data_path.cut()
         try:
-            self.bag.write(channel, self.get_clock().now().nanoseconds, data)
-            if time.monotonic() - self.last_flush >= self.chunk_seconds:
+            for chunk in self.data_path.take_chunks():
+                self.bag.add_chunk(BuiltChunk(*chunk))
+            if flush:
                 self.bag.flush()
                 self.last_flush = time.monotonic()
         except NoRoomError as error:
@@ -227,8 +257,15 @@ class Recorder(LeanNode):
         return {topic: self.bag.counts[channel] for topic, channel in self.channels.items()}
 
     def close(self) -> None:
+        """Stop taking messages, write every one taken, and end the bag."""
+        self.data_path.stop()
+        if self.closed:
+            return
+        self.data_path.cut()
         self.closed = True
         try:
+            for chunk in self.data_path.take_chunks():
+                self.bag.add_chunk(BuiltChunk(*chunk))
             self.bag.close()
         except NoRoomError as error:
             self.no_room(error)
@@ -256,9 +293,14 @@ def main(argv: list[str]) -> int:
         return 2
     rclpy.init(args=[])  # the arguments are ours (argparse): none is for rcl
     recorder = Recorder(
-        output, arguments.topics, arguments.all, arguments.exclude, arguments.chunk_seconds, arguments.ready_namespace
+        output,
+        arguments.topics,
+        arguments.all,
+        arguments.exclude,
+        arguments.chunk_seconds,
+        arguments.ready_namespace,
+        use_sim_time=bool(arguments.use_sim_time),
     )
-    recorder.set_parameters([rclpy.parameter.Parameter("use_sim_time", value=bool(arguments.use_sim_time))])
     executor = LeanExecutor()
     executor.add_node(recorder)
     deadline = time.monotonic() + arguments.duration if arguments.duration else None

@@ -1,6 +1,8 @@
 """Writing rosbag2 bags: a folder with metadata.yaml (rosbag2 version 9) and one MCAP file (profile
 ros2, CDR messages, ros2msg schemas with the full definitions, chunk and data CRCs), from serialized
-messages. No rclpy: the recorder, the bag benchmark and the tests share it.
+messages. No rclpy: the recorder, the bag benchmark and the tests share it. The MCAP file is written a
+chunk at a time (bags.mcap_file); the chunks come built from the recorder's data path (`add_chunk`)
+or are built here a message at a time (`write`).
 
 Crash safety: `flush` closes the chunk in progress, writes it to the file and rewrites metadata.yaml,
 so that after a kill everything before the last flush is readable (`scripts/iauv bag info` rebuilds
@@ -23,21 +25,22 @@ from typing import Any, BinaryIO
 import yaml
 from iauv_common.atomic_files import write_text_atomically
 from iauv_common.message_definitions import ros2msg_definition, stack_typestore
+from iauv_common.ros._serialized_recording import ChunkBuilder
 from mcap.data_stream import RecordBuilder
 from mcap.records import DataEnd, Footer
-from mcap.writer import MCAP0_MAGIC, CompressionType, Writer
+from mcap.writer import MCAP0_MAGIC
+
+from iauv_tools.bags.mcap_file import BuiltChunk, McapFile
 
 QosDict = dict[str, Any]
 # The errors of a file system that cannot hold more: full, over quota, over the process's file size limit.
 NO_ROOM_ERRORS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG})
 END_RESERVE_BYTES = 64 * 1024  # set aside for the end of a bag cut short (the end itself takes 50 bytes)
-# A chunk is finished once it holds this much (mcap.Writer's own default). mcap.Writer builds a chunk in
-# one growing buffer and copies it twice more to finish it, so larger chunks cost more per MB: writing
-# camera-sized messages (921 kB) with 200 small ones between them took 1.7-2.6 ms/MB of CPU at 1 MiB and
-# 3.6-4.9 ms/MB at 4 MiB (this recorder's chunk size until then; the chunk ends with the first message
-# that takes it past the size, so a 1 MiB chunk holds up to two camera images). In the whole recorder
-# (`scripts/iauv bench bags`, alternated runs) that is 9.9-10.9 ms/MB against 11.0-12.1: the writing is
-# a small part of what the recorder spends.
+# A chunk is finished once it holds more than this (mcap.Writer's own default; the chunk ends with the
+# first message that takes it past the size, so a 1 MiB chunk holds up to two camera images). When
+# chunks were built by mcap.Writer, in one growing buffer copied twice more to finish it, larger chunks
+# cost more per MB: camera-sized messages (921 kB) with 200 small ones between them took 1.7-2.6 ms/MB
+# of CPU at 1 MiB and 3.6-4.9 ms/MB at 4 MiB.
 CHUNK_SIZE = 1024 * 1024
 
 
@@ -67,8 +70,9 @@ class BagWriter:
         self.reserve = folder / ".end-reserve"
         self.reserve.write_bytes(bytes(END_RESERVE_BYTES))
         self.stream: BinaryIO = open(self.path, "wb")  # noqa: SIM115 - closed in close()
-        self.writer = Writer(self.stream, chunk_size=chunk_size, compression=CompressionType.NONE)
-        self.writer.start(profile="ros2", library="iauv_tools")
+        self.chunk_size = chunk_size
+        self.file = McapFile(self.stream, profile="ros2", library="iauv_tools")
+        self.chunk = ChunkBuilder(chunk_size)  # the messages given to `write`
         self.stream.flush()
         self.flushed_bytes = self.stream.tell()  # the file's length at the end of the last complete flush
         self.schemas: dict[str, int] = {}
@@ -84,11 +88,11 @@ class BagWriter:
         offered QoS profiles (rosbag2 v9 form); returns its id."""
         with self.room():
             if msgtype not in self.schemas:
-                self.schemas[msgtype] = self.writer.register_schema(
+                self.schemas[msgtype] = self.file.add_schema(
                     name=msgtype, encoding="ros2msg", data=ros2msg_definition(msgtype).encode()
                 )
                 self.hashes[msgtype] = stack_typestore().hash_rihs01(msgtype)
-            channel = self.writer.register_channel(
+            channel = self.file.add_channel(
                 topic=topic,
                 message_encoding="cdr",
                 schema_id=self.schemas[msgtype],
@@ -99,16 +103,27 @@ class BagWriter:
         return channel
 
     def write(self, channel: int, log_time: int, data: bytes) -> None:
+        """Add one message (log time [ns], its serialized bytes) to the chunk in progress; a chunk that
+        holds more than the chunk size is written."""
+        if self.chunk.add(channel, log_time, data):
+            self.add_chunk(BuiltChunk(*self.chunk.take()))
+
+    def add_chunk(self, chunk: BuiltChunk) -> None:
+        """Write a finished chunk of the channels of this bag (counted in metadata.yaml at the next flush)."""
         with self.room():
-            self.writer.add_message(channel, log_time, data, log_time)
-        self.counts[channel] += 1
-        self.start_ns = log_time if self.start_ns is None else min(self.start_ns, log_time)
-        self.end_ns = max(self.end_ns, log_time)
+            self.file.add_chunk(chunk)
+        for channel, count in chunk.counts.items():
+            self.counts[channel] += count
+        start = chunk.message_start_time
+        self.start_ns = start if self.start_ns is None else min(self.start_ns, start)
+        self.end_ns = max(self.end_ns, chunk.message_end_time)
 
     def flush(self) -> None:
         """Close the chunk in progress, write it to the file and rewrite metadata.yaml."""
+        taken = self.chunk.take()
+        if taken is not None:
+            self.add_chunk(BuiltChunk(*taken))
         with self.room():
-            self.writer.flush()
             self.stream.flush()
             self.write_metadata()
             self.flushed_bytes = self.stream.tell()
@@ -116,8 +131,11 @@ class BagWriter:
     def close(self) -> None:
         if self.closed:
             return
+        taken = self.chunk.take()
+        if taken is not None:
+            self.add_chunk(BuiltChunk(*taken))
         with self.room():
-            self.writer.finish()
+            self.file.finish()
             self.stream.close()
             self.write_metadata()
         self.closed = True
