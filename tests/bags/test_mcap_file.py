@@ -28,8 +28,8 @@ def written(chunk_size: int = 256) -> tuple[bytes, list[tuple[str, int, bytes]]]
         data = f"message {k}".encode() * (1 + k % 4)
         messages.append((topic, 1000 + 10 * k, data))
         if builder.add(channels[topic], 1000 + 10 * k, data):
-            mcap.add_chunk(BuiltChunk(*builder.take()))
-    mcap.add_chunk(BuiltChunk(*builder.take()))
+            mcap.add_chunk(BuiltChunk.taken(builder.take()))
+    mcap.add_chunk(BuiltChunk.taken(builder.take()))
     mcap.finish()
     return stream.getvalue(), messages
 

@@ -34,11 +34,17 @@ MESSAGE_INDEX_FIELDS_BYTES = MESSAGE_INDEX_HEADER.size - 9
 class BuiltChunk:
     """A chunk's message records and what indexes them, as the ChunkBuilder returns them."""
 
-    records: bytes  # message records back to back
+    records: memoryview  # message records back to back (read-only, the builder's buffer)
     message_start_time: int  # [ns] smallest log time
     message_end_time: int  # [ns] largest log time
     message_indexes: dict[int, bytes]  # channel id -> (log time [ns], offset in records) u64 pairs
     counts: dict[int, int]  # channel id -> messages
+
+    @classmethod
+    def taken(cls, chunk: tuple[object, int, int, dict[int, bytes], dict[int, int]]) -> BuiltChunk:
+        """A chunk as ChunkBuilder.take and ChunkRecorder.take_chunks return it."""
+        records, start, end, indexes, counts = chunk
+        return cls(memoryview(records), start, end, indexes, counts)
 
 
 class McapFile:
@@ -90,7 +96,7 @@ class McapFile:
 
     def add_chunk(self, chunk: BuiltChunk) -> None:
         """The chunk record, then one message index per channel it holds."""
-        size = len(chunk.records)
+        size = chunk.records.nbytes
         start = self.stream.tell()
         self.stream.write(
             CHUNK_HEADER.pack(

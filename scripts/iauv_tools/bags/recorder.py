@@ -245,7 +245,7 @@ class Recorder(LeanNode):
             self.data_path.cut()
         try:
             for chunk in self.data_path.take_chunks():
-                self.bag.add_chunk(BuiltChunk(*chunk))
+                self.bag.add_chunk(BuiltChunk.taken(chunk))
             if flush:
                 self.bag.flush()
                 self.last_flush = time.monotonic()
@@ -265,7 +265,7 @@ class Recorder(LeanNode):
         self.closed = True
         try:
             for chunk in self.data_path.take_chunks():
-                self.bag.add_chunk(BuiltChunk(*chunk))
+                self.bag.add_chunk(BuiltChunk.taken(chunk))
             self.bag.close()
         except NoRoomError as error:
             self.no_room(error)

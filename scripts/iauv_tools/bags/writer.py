@@ -106,7 +106,7 @@ class BagWriter:
         """Add one message (log time [ns], its serialized bytes) to the chunk in progress; a chunk that
         holds more than the chunk size is written."""
         if self.chunk.add(channel, log_time, data):
-            self.add_chunk(BuiltChunk(*self.chunk.take()))
+            self.add_chunk(BuiltChunk.taken(self.chunk.take()))
 
     def add_chunk(self, chunk: BuiltChunk) -> None:
         """Write a finished chunk of the channels of this bag (counted in metadata.yaml at the next flush)."""
@@ -122,7 +122,7 @@ class BagWriter:
         """Close the chunk in progress, write it to the file and rewrite metadata.yaml."""
         taken = self.chunk.take()
         if taken is not None:
-            self.add_chunk(BuiltChunk(*taken))
+            self.add_chunk(BuiltChunk.taken(taken))
         with self.room():
             self.stream.flush()
             self.write_metadata()
@@ -133,7 +133,7 @@ class BagWriter:
             return
         taken = self.chunk.take()
         if taken is not None:
-            self.add_chunk(BuiltChunk(*taken))
+            self.add_chunk(BuiltChunk.taken(taken))
         with self.room():
             self.file.finish()
             self.stream.close()
