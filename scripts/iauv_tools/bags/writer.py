@@ -1,5 +1,5 @@
 """Writing rosbag2 bags: a folder with metadata.yaml (rosbag2 version 9) and one MCAP file (profile
-ros2, CDR messages, ros2msg schemas with the full definitions, chunk and data CRCs), from serialized
+ros2, CDR messages, ros2msg schemas with the full definitions, chunk and summary CRCs), from serialized
 messages. No rclpy: the recorder, the bag benchmark and the tests share it. The MCAP file is written a
 chunk at a time (bags.mcap_file); the chunks come built from the recorder's data path (`add_chunk`)
 or are built here a message at a time (`write`).
