@@ -4,24 +4,22 @@ that fall behind (a recorder once lost 24 ticks to a 10-sample writer history)."
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import pytest
-import rclpy
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, RELIABLE, RELIABLE_PUBLISHER_DEPTH, SENSOR
-from rclpy.context import Context
 from std_msgs.msg import Int32
+
+from tests.support.ros_harness import lean_node
 
 pytestmark = pytest.mark.process
 
 
 @pytest.fixture
-def node():
-    context = Context()
-    rclpy.init(context=context)
-    node = LeanNode("lean", context=context)
-    yield node
-    node.destroy_node()
-    rclpy.try_shutdown(context=context)
+def node() -> Iterator[LeanNode]:
+    with lean_node("lean") as node:
+        yield node
 
 
 def test_reliable_publishers_keep_a_deep_history_and_the_others_keep_their_profile(node: LeanNode) -> None:

@@ -7,19 +7,19 @@ from __future__ import annotations
 
 import struct
 import time
+from collections.abc import Iterator
 
 import pytest
 import rclpy
 from iauv_common.ros._serialized_recording import ChunkBuilder, ChunkRecorder
 from iauv_common.ros.lean_node import LeanNode
-from rclpy.context import Context
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Int32, String
 
 from iauv_tools.bags.recorder import type_support
-from tests.support.ros_harness import wait_for
+from tests.support.ros_harness import lean_node, wait_for
 
 pytestmark = pytest.mark.process  # the ChunkRecorder's tests use DDS
 MESSAGE = struct.Struct("<BQHIQQ")  # opcode, record length, channel, sequence, log time, publish time
@@ -78,13 +78,9 @@ def test_a_message_must_be_one_contiguous_buffer() -> None:
 
 
 @pytest.fixture
-def node():
-    context = Context()
-    rclpy.init(context=context)
-    node = LeanNode("data_path_test", context=context)
-    yield node
-    node.destroy_node()
-    rclpy.try_shutdown(context=context)
+def node() -> Iterator[LeanNode]:
+    with lean_node("data_path_test") as node:
+        yield node
 
 
 def recorder(node: LeanNode, chunk_size: int = 1 << 20, sim_time: bool = False) -> ChunkRecorder:
@@ -104,12 +100,8 @@ def taken(data_path: ChunkRecorder) -> list[tuple[int, int, bytes]]:
 
 def test_every_message_published_is_taken_with_its_channel_and_the_system_time(node: LeanNode) -> None:
     data_path = recorder(node)
-    data_path.subscribe(
-        3, "/numbers", type_support("std_msgs/msg/Int32"), reliable=True, transient_local=False, depth=100
-    )
-    data_path.subscribe(
-        4, "/words", type_support("std_msgs/msg/String"), reliable=True, transient_local=False, depth=100
-    )
+    subscribe(data_path, 3, "/numbers", "std_msgs/msg/Int32")
+    subscribe(data_path, 4, "/words", "std_msgs/msg/String")
     numbers = node.create_publisher(Int32, "/numbers", RELIABLE)
     words = node.create_publisher(String, "/words", RELIABLE)
     assert wait_for(lambda: data_path.publisher_count(3) == 1 and data_path.publisher_count(4) == 1)
@@ -128,23 +120,38 @@ def test_every_message_published_is_taken_with_its_channel_and_the_system_time(n
 
 
 def test_on_sim_time_messages_are_stamped_with_the_last_clock(node: LeanNode) -> None:
+    """Each step waits for the data path to have taken what came before it, so that a slow machine
+    does not let a later /clock overtake a message."""
     data_path = recorder(node, sim_time=True)
-    data_path.subscribe(
-        1, "/numbers", type_support("std_msgs/msg/Int32"), reliable=True, transient_local=False, depth=100
-    )
+    subscribe(data_path, 1, "/numbers", "std_msgs/msg/Int32")
+    subscribe(data_path, 2, "/probe", "std_msgs/msg/Int32")
     numbers = node.create_publisher(Int32, "/numbers", RELIABLE)
+    probe = node.create_publisher(Int32, "/probe", RELIABLE)
     clock = node.create_publisher(Clock, "/clock", 1)
-    assert wait_for(lambda: data_path.publisher_count(1) == 1 and clock.get_subscription_count() == 1)
+    assert wait_for(lambda: data_path.publisher_count(1) == data_path.publisher_count(2) == 1)
+    assert wait_for(lambda: clock.get_subscription_count() == 1)
+    messages: list[tuple[int, int, bytes]] = []
+
+    def numbers_taken() -> list[tuple[int, bytes]]:
+        messages.extend(taken(data_path))
+        return [(t, d) for c, t, d in messages if c == 1]
+
     numbers.publish(Int32(data=0))  # before any /clock: 0, as rclpy's clocks
-    time.sleep(0.3)
-    for sec in (5, 7):
+    assert wait_for(lambda: len(numbers_taken()) == 1, timeout=30.0)
+    for count, sec in enumerate((5, 7), start=2):
+        stamp = sec * 10**9 + 250
         clock.publish(Clock(clock=rclpy.time.Time(seconds=sec, nanoseconds=250).to_msg()))
-        time.sleep(0.3)  # the clock first, then the message
+
+        def clock_followed(stamp: int = stamp) -> bool:
+            probe.publish(Int32(data=0))  # a probe taken with this stamp: the clock is set
+            numbers_taken()
+            return any(c == 2 and t == stamp for c, t, _ in messages)
+
+        assert wait_for(clock_followed, timeout=30.0)
         numbers.publish(Int32(data=sec))
-        time.sleep(0.3)
-    messages = taken(data_path)
+        assert wait_for(lambda count=count: len(numbers_taken()) == count, timeout=30.0)
     data_path.stop()
-    assert [(t, d) for _, t, d in messages] == [
+    assert numbers_taken() == [
         (0, serialize_message(Int32(data=0))),
         (5 * 10**9 + 250, serialize_message(Int32(data=5))),
         (7 * 10**9 + 250, serialize_message(Int32(data=7))),
@@ -152,22 +159,22 @@ def test_on_sim_time_messages_are_stamped_with_the_last_clock(node: LeanNode) ->
 
 
 def test_full_chunks_are_finished_in_order_and_stop_keeps_what_was_taken(node: LeanNode) -> None:
-    data_path = recorder(node, chunk_size=200)
-    data_path.subscribe(
-        1, "/numbers", type_support("std_msgs/msg/Int32"), reliable=True, transient_local=False, depth=100
-    )
+    """42 records of 39 bytes in chunks of more than 160: eight full chunks of five, and a chunk of
+    at most two in progress when the data path stops (as many as it had taken by then)."""
+    data_path = recorder(node, chunk_size=160)
+    subscribe(data_path, 1, "/numbers", "std_msgs/msg/Int32")
     numbers = node.create_publisher(Int32, "/numbers", RELIABLE)
     assert wait_for(lambda: data_path.publisher_count(1) == 1)
-    for k in range(40):
+    for k in range(42):
         numbers.publish(Int32(data=k))
     chunks: list = []
-    assert wait_for(lambda: sum(c[4][1] for c in chunks.extend(data_path.take_chunks()) or chunks) >= 30)
+    assert wait_for(lambda: sum(c[4][1] for c in chunks.extend(data_path.take_chunks()) or chunks) >= 40, 30.0)
     data_path.stop()
     data_path.cut()
     chunks += data_path.take_chunks()
-    assert all(len(records) > 200 for records, *_ in chunks[:-1])
+    assert all(len(records) > 160 for records, *_ in chunks[:8]) and len(chunks) in (8, 9)
     data = [d for records, *_ in chunks for _, _, _, d in parse_records(bytes(records))]
-    assert data == [serialize_message(Int32(data=k)) for k in range(40)]
+    assert 40 <= len(data) <= 42 and data == [serialize_message(Int32(data=k)) for k in range(len(data))]
     numbers.publish(Int32(data=99))  # after stop: not taken
     time.sleep(0.2)
     assert taken(data_path) == []

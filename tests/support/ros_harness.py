@@ -12,6 +12,7 @@ from typing import Any
 
 import rclpy
 from iauv_common.ros.executor import LeanExecutor
+from iauv_common.ros.lean_node import LeanNode
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -100,6 +101,19 @@ def run_simulator(simulator: Simulator, until: float, timeout: float = 300.0) ->
         simulator.stop()
         thread.join(5.0)
         raise TimeoutError(f"the simulator did not reach {until} s of sim time within {timeout} s")
+
+
+@contextmanager
+def lean_node(name: str) -> Iterator[LeanNode]:
+    """A lean node in a context of its own, destroyed and its context shut down afterwards."""
+    context = Context()
+    rclpy.init(context=context)
+    node = LeanNode(name, context=context)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
 
 
 def wait_for(condition: Callable[[], bool], timeout: float = 10.0) -> bool:

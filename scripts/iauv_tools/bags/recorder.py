@@ -244,13 +244,17 @@ class Recorder(LeanNode):
         if flush:
             self.data_path.cut()
         try:
-            for chunk in self.data_path.take_chunks():
-                self.bag.add_chunk(BuiltChunk.taken(chunk))
+            self.write_taken()
             if flush:
                 self.bag.flush()
                 self.last_flush = time.monotonic()
         except NoRoomError as error:
             self.no_room(error)
+
+    def write_taken(self) -> None:
+        """Write the chunks the data path has finished."""
+        for chunk in self.data_path.take_chunks():
+            self.bag.add_chunk(BuiltChunk.taken(chunk))
 
     @property
     def counts(self) -> dict[str, int]:
@@ -264,8 +268,7 @@ class Recorder(LeanNode):
         self.data_path.cut()
         self.closed = True
         try:
-            for chunk in self.data_path.take_chunks():
-                self.bag.add_chunk(BuiltChunk.taken(chunk))
+            self.write_taken()
             self.bag.close()
         except NoRoomError as error:
             self.no_room(error)

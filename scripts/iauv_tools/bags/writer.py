@@ -106,7 +106,7 @@ class BagWriter:
         """Add one message (log time [ns], its serialized bytes) to the chunk in progress; a chunk that
         holds more than the chunk size is written."""
         if self.chunk.add(channel, log_time, data):
-            self.add_chunk(BuiltChunk.taken(self.chunk.take()))
+            self.write_chunk_in_progress()
 
     def add_chunk(self, chunk: BuiltChunk) -> None:
         """Write a finished chunk of the channels of this bag (counted in metadata.yaml at the next flush)."""
@@ -118,11 +118,15 @@ class BagWriter:
         self.start_ns = start if self.start_ns is None else min(self.start_ns, start)
         self.end_ns = max(self.end_ns, chunk.message_end_time)
 
-    def flush(self) -> None:
-        """Close the chunk in progress, write it to the file and rewrite metadata.yaml."""
+    def write_chunk_in_progress(self) -> None:
+        """Write the chunk of the messages given to `write`, if it holds any."""
         taken = self.chunk.take()
         if taken is not None:
             self.add_chunk(BuiltChunk.taken(taken))
+
+    def flush(self) -> None:
+        """Close the chunk in progress, write it to the file and rewrite metadata.yaml."""
+        self.write_chunk_in_progress()
         with self.room():
             self.stream.flush()
             self.write_metadata()
@@ -131,9 +135,7 @@ class BagWriter:
     def close(self) -> None:
         if self.closed:
             return
-        taken = self.chunk.take()
-        if taken is not None:
-            self.add_chunk(BuiltChunk.taken(taken))
+        self.write_chunk_in_progress()
         with self.room():
             self.file.finish()
             self.stream.close()
