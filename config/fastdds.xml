@@ -7,6 +7,13 @@
   The shared-memory health check keeps Fast DDS's default (1 s): a reader process stopped longer than that
   has its port taken for dead and what was queued in it dropped (tests/e2e/test_reproducibility.py), but
   10 s made a fresh-clone test suite lose messages and hang readers where processes are killed.
+  Discovery: a participant that learns of a newer one from the newer one's announcements does not answer
+  it; the newer one learns of it (and can match its endpoints) only at its next announcement. Fast DDS
+  announces 5 times 100 ms apart at creation, then every 3 s, so processes started more than half a
+  second apart (a mission's are, by the seconds their imports take) waited up to 3 s for each other:
+  a mission's first tick came 4.3-4.9 s after its start, 1.6 s with 5 s of initial announcements
+  (docs/architecture.md, "Start-up"). The announcement every second after that bounds the wait of a
+  process that joins later (a live view, a test's probe) to a second.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
@@ -26,6 +33,15 @@
   </transport_descriptors>
   <participant profile_name="iauv_participant" is_default_profile="true">
     <rtps>
+      <builtin>
+        <discovery_config>
+          <initialAnnouncements>
+            <count>50</count>
+            <period><nanosec>100000000</nanosec></period>
+          </initialAnnouncements>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
       <userTransports>
         <transport_id>iauv_shared_memory</transport_id>
         <transport_id>iauv_udp_loopback</transport_id>

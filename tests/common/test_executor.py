@@ -1,7 +1,7 @@
 """The lean executor (iauv_common.ros.executor): callbacks of one wait in creation order, entities added
 and destroyed while it spins, a shutdown from another thread while it waits (which once freed the
-wait set's guard condition under rcl_wait and crashed the process), and QoS events polled, not waited on
-at every wait."""
+wait set's guard condition under rcl_wait and crashed the process), QoS events polled, not waited on
+at every wait, and deferred work after what is ready, but not later than its limit."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from contextlib import suppress
 
 import pytest
 import rclpy
-from iauv_common.ros.executor import EVENT_POLL_PERIOD, LeanExecutor
+from iauv_common.ros.executor import DEFERRAL_LIMIT, EVENT_POLL_PERIOD, LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from rclpy.context import Context
 from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
@@ -136,5 +136,62 @@ def test_waits_between_event_polls_leave_the_event_handlers_out(context: Context
     polls_due = 1 + int((time.monotonic() - started) / EVENT_POLL_PERIOD)  # the first wait, then one a period
     assert 1 <= len(added) <= polls_due
     assert len(added) < waits
+    executor.shutdown()
+    node.destroy_node()
+
+
+def test_deferred_work_runs_after_the_messages_ready_with_it_and_before_the_next_blocking_wait(
+    context: Context,
+) -> None:
+    node = LeanNode("deferring", context=context)
+    executor = LeanExecutor(context=context)
+    seen: list[str] = []
+
+    def first(_message: Int32) -> None:
+        seen.append("first")
+        executor.defer(lambda: seen.append("deferred"))
+
+    node.create_subscription(Int32, "first", first, 10)
+    node.create_subscription(Int32, "second", lambda _m: seen.append("second"), 10)
+    publishers = [node.create_publisher(Int32, name, 10) for name in ("first", "second")]
+    executor.add_node(node)
+    wait_for(lambda: all(p.get_subscription_count() == 1 for p in publishers))
+    for publisher in publishers:  # both delivered before the wait (as in the order test above)
+        publisher.publish(Int32(data=1))
+    time.sleep(0.2)
+    executor.spin_once(timeout_sec=1.0)
+    assert seen == ["first", "second"]  # the deferred work waits for a wait that finds nothing ready
+    executor.spin_once(timeout_sec=0.01)
+    assert seen == ["first", "second", "deferred"]
+    executor.shutdown()
+    node.destroy_node()
+
+
+def test_deferred_work_runs_by_its_limit_while_messages_keep_coming(context: Context) -> None:
+    node = LeanNode("starving", context=context)
+    executor = LeanExecutor(context=context)
+    handed, ran, handled = [], [], [0]
+    publisher = node.create_publisher(Int32, "stream", 10)
+
+    def keep_busy(message: Int32) -> None:  # every message brings two: each wait finds some ready
+        handled[0] += 1
+        if not handed:
+            handed.append(time.monotonic())
+            executor.defer(lambda: ran.append(time.monotonic()))
+        if not ran:
+            publisher.publish(Int32(data=message.data + 1))
+            publisher.publish(Int32(data=message.data + 2))
+
+    node.create_subscription(Int32, "stream", keep_busy, 10)
+    executor.add_node(node)
+    wait_for(lambda: publisher.get_subscription_count() == 1)
+    publisher.publish(Int32(data=0))
+    for _ in range(100_000):
+        executor.spin_once(timeout_sec=1.0)
+        if ran:
+            break
+    assert ran, "the deferred work never ran while messages kept coming"
+    assert ran[0] - handed[0] >= DEFERRAL_LIMIT  # it waited behind the stream, then ran regardless
+    assert handled[0] > 1
     executor.shutdown()
     node.destroy_node()

@@ -1,12 +1,14 @@
 """The base of our nodes (iauv_common.ros.lean_node): no parameter services, one QoS event handler per
-subscription and none per publisher, and reliable publishers that keep a deep history for readers
-that fall behind (a recorder once lost 24 ticks to a 10-sample writer history)."""
+subscription and none per publisher, reliable publishers that keep a deep history for readers
+that fall behind (a recorder once lost 24 ticks to a 10-sample writer history), and work off the
+critical path deferred by a lean executor and done at once without one."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 
 import pytest
+from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, RELIABLE, RELIABLE_PUBLISHER_DEPTH, SENSOR
 from std_msgs.msg import Int32
@@ -36,3 +38,17 @@ def test_no_parameter_services_and_one_event_handler_per_subscription(node: Lean
     node.create_subscription(Int32, "s", lambda _m: None, RELIABLE)
     assert list(node.services) == []
     assert len(list(node.waitables)) == 1
+
+
+def test_off_path_work_waits_for_a_lean_executor_and_runs_at_once_without_one(node: LeanNode) -> None:
+    done: list[str] = []
+    node.off_path(lambda: done.append("alone"))
+    assert done == ["alone"]
+    executor = LeanExecutor(context=node.context)
+    executor.add_node(node)
+    node.off_path(lambda: done.append("deferred"))
+    assert done == ["alone"]
+    for _ in range(10):  # the first wait sees the node added: something ready, so the work waits
+        executor.spin_once(timeout_sec=0.01)
+    assert done == ["alone", "deferred"]
+    executor.shutdown()

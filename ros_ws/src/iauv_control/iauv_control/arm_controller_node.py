@@ -101,7 +101,7 @@ class ArmControllerNode(TickedNode):
         command = JointState(name=list(ARM_JOINTS), effort=[float(e) for e in effort])
         command.header.stamp = to_stamp(tick.stamp)
         self.command_pub.publish(command)
-        self.publish_state(tick.stamp, q, target)
+        self.off_path(lambda: self.publish_state(tick.stamp, q, target))
 
     def publish_state(self, stamp: int, q: np.ndarray, target: ArmTarget) -> None:
         robot = self.robot

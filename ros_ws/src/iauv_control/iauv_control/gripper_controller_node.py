@@ -116,7 +116,7 @@ class GripperControllerNode(TickedNode):
         self.command_pub.publish(message)
         gripper_state = GripperState(fingers=fingers, force_limit=g.force_limit, grip_force=g.force_setpoint)
         gripper_state.header.stamp, gripper_state.header.frame_id = to_stamp(tick.stamp), contract.PALM
-        self.state_pub.publish(gripper_state)
+        self.off_path(lambda: self.state_pub.publish(gripper_state))
 
     def shares(self, angles: list[np.ndarray], references: list[FingerReference]) -> np.ndarray:
         """Each finger's share of the grip force (iauv_control.grip_balance) once all three touch."""

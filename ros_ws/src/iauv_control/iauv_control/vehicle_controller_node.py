@@ -139,15 +139,17 @@ class VehicleControllerNode(TickedNode):
             self.thrust_pub.publish(command)
         else:
             self.thrust_v1_pub.publish(Float64MultiArray(data=values))
-        self.reference_pub.publish(
-            odometry(
-                tick.stamp,
-                contract.WORLD,
-                contract.BASE_LINK,
-                reference.position,
-                reference.orientation,
-                reference.linear_velocity,
-                reference.angular_velocity,
+        self.off_path(
+            lambda: self.reference_pub.publish(
+                odometry(
+                    tick.stamp,
+                    contract.WORLD,
+                    contract.BASE_LINK,
+                    reference.position,
+                    reference.orientation,
+                    reference.linear_velocity,
+                    reference.angular_velocity,
+                )
             )
         )
 

@@ -159,9 +159,10 @@ class Navigation(TickedNode):
                     f"{name}: the filter went non-finite at {tick.time:.2f} s and was set back to its last "
                     f"finite state (reset {f.resets})"
                 )
-        self.odom_pub.publish(estimate(self.filter, tick.stamp, contract.WORLD))
         self.local_pub.publish(estimate(self.local, tick.stamp, contract.ODOM))
-        self.tf_pub.publish(transforms(self.filter, self.local, tick.stamp))
+        self.odom_pub.publish(estimate(self.filter, tick.stamp, contract.WORLD))
+        tf = transforms(self.filter, self.local, tick.stamp)
+        self.off_path(lambda: self.tf_pub.publish(tf))
 
 
 def transforms(world: NavigationFilter, odom: NavigationFilter, now: int) -> TFMessage:

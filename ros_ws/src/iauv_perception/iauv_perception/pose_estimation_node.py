@@ -65,7 +65,8 @@ class PoseEstimation(StackNode):
             self.waiting = message
             self.give_up.reset()
             return
-        self.estimate(message)
+        # Off the critical path: the controllers wait for a frame's perception only at the next tick.
+        self.off_path(lambda: self.estimate(message))
 
     def no_camera_info(self) -> None:
         """The waiting image, if any, is answered without a pose."""

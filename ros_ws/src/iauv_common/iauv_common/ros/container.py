@@ -62,8 +62,8 @@ def main(args: list[str] | None = None) -> None:
         raise SystemExit(2) from None
     init_node_process(argv)
     nodes: list[Node] = []
+    executor = LeanExecutor()
     try:
-        executor = LeanExecutor()
         for factory in factories:
             nodes.append(factory())
             executor.add_node(nodes[-1])
@@ -75,6 +75,8 @@ def main(args: list[str] | None = None) -> None:
         report_configuration_error(getattr(factories[len(nodes)], "__name__", "node"), error)
         raise SystemExit(2) from None
     finally:
+        if rclpy.ok():
+            executor.run_deferred()  # what the last tick left to publish off the critical path
         flush_publishers(nodes)
         for node in nodes:
             node.destroy_node()

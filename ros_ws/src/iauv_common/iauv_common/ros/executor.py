@@ -23,6 +23,12 @@ Adding and checking one handler per subscription at every wait cost about 70 us 
 wait with 37 subscriptions (190 us of CPU per message instead of 120, same benchmark); the recorder
 waits 12 times a tick.
 
+Work that nothing in the process waits for (a controller's state, a reference, /tf) can be handed to
+`defer`: it runs once a wait finds nothing else ready, or before the next wait once it has waited
+DEFERRAL_LIMIT. In a container that puts the commands of every node of a tick before the outputs only
+a recorder or a viewer reads, so that the simulator steps while those are built and published
+(docs/architecture.md, "Off the critical path").
+
 It uses rclpy's own binding (rclpy.impl.implementation_singleton), as rclpy.wait_for_message does.
 """
 
@@ -30,6 +36,8 @@ from __future__ import annotations
 
 import threading
 import time
+from collections import deque
+from collections.abc import Callable
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 
@@ -41,6 +49,7 @@ from rclpy.subscription import Subscription
 from rclpy.utilities import timeout_sec_to_nsec
 
 EVENT_POLL_PERIOD = 0.5  # s, steady: how often the QoS event handlers are waited on
+DEFERRAL_LIMIT = 0.005  # s, steady: deferred work runs before the next wait once it has waited this long
 
 
 def _run(result: object) -> None:
@@ -94,6 +103,20 @@ class LeanExecutor(Executor):
         self._spinning = threading.Lock()  # held by the thread inside spin_once
         self._next_event_poll = 0.0  # time.monotonic() at which the QoS events are next waited on
         self._stale = True  # the entities may have changed since the last rebuild
+        self._deferred: deque[Callable[[], None]] = deque()
+        self._deferred_since = 0.0  # time.monotonic() at which the oldest deferred work was handed over
+
+    def defer(self, work: Callable[[], None]) -> None:
+        """Run `work` in the spinning thread once a wait finds nothing else ready, or before the next
+        wait once it has waited DEFERRAL_LIMIT (module docstring); deferred work runs in the order given."""
+        if not self._deferred:
+            self._deferred_since = time.monotonic()
+        self._deferred.append(work)
+
+    def run_deferred(self) -> None:
+        """Run every deferred work now (also what a deferred work defers)."""
+        while self._deferred:
+            self._deferred.popleft()()
 
     def _gather(self) -> tuple[tuple[int, ...], list, list, list, list, list]:
         nodes = self.get_nodes()
@@ -171,9 +194,17 @@ class LeanExecutor(Executor):
                 self._spin_once(timeout_sec)
 
     def _spin_once(self, timeout_sec: float | None) -> None:
+        if self._deferred:
+            if time.monotonic() - self._deferred_since < DEFERRAL_LIMIT and self._wait_and_handle(0):
+                return  # what was ready comes first; the deferred work waits for a wait that finds nothing
+            self.run_deferred()
+        self._wait_and_handle(timeout_sec)
+
+    def _wait_and_handle(self, timeout_sec: float | None) -> bool:
+        """One wait, then every ready entity's callback; whether anything was ready."""
         e = self._rebuild()
         if e is None:
-            return
+            return False
         wait_set = e.wait_set
         wait_set.clear_entities()
         add = wait_set.add_subscription
@@ -198,7 +229,7 @@ class LeanExecutor(Executor):
         wait_set.wait(timeout_sec_to_nsec(timeout_sec))
         if self._is_shutdown:
             self._release()
-            return
+            return False
         if not self._context.ok():
             self._release()
             raise ExternalShutdownException()
@@ -212,16 +243,19 @@ class LeanExecutor(Executor):
             # what is ready then (what this wait found is still ready: data stays queued until taken)
             self._stale = True
             if timeout_sec != 0:
-                self._spin_once(0)
-            return
+                self._wait_and_handle(0)
+            return True
         ready_waitables = [w for w in (*events, *e.waitables) if w.is_ready(wait_set)]
         data = [(w, w.take_data()) for w in ready_waitables]
-        for pointer in wait_set.get_ready_entities("timer"):  # in the order added: creation order
+        ready_timers = wait_set.get_ready_entities("timer")
+        ready_subscriptions = wait_set.get_ready_entities("subscription")
+        ready_services = wait_set.get_ready_entities("service")
+        for pointer in ready_timers:  # in the order added: creation order
             timer = e.timer_of[pointer]
             if timer.handle.is_timer_ready():
                 timer.handle.call_timer()
                 timer.callback()
-        for pointer in wait_set.get_ready_entities("subscription"):
+        for pointer in ready_subscriptions:
             subscription = e.subscription_of[pointer]
             try:
                 taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
@@ -232,10 +266,11 @@ class LeanExecutor(Executor):
                     subscription.callback(taken[0])
                 else:
                     subscription.callback(*taken)
-        for pointer in wait_set.get_ready_entities("service"):
+        for pointer in ready_services:
             service = e.service_of[pointer]
             request, header = service.handle.service_take_request(service.srv_type.Request)
             if header is not None:
                 service.send_response(service.callback(request, service.srv_type.Response()), header)
         for waitable, taken in data:
             _run(waitable.execute(taken))
+        return bool(ready_guards or data or ready_timers or ready_subscriptions or ready_services)

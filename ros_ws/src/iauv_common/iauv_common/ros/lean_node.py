@@ -10,9 +10,14 @@ executor stays cheap (iauv_common.ros.executor; `scripts/iauv bench executor` me
   say), naming the topic. A publisher's incompatibility is reported on the reader's side.
 - Reliable volatile publishers keep RELIABLE_PUBLISHER_DEPTH samples for readers that fall behind
   (iauv_common.ros.qos says why), whatever depth their profile gives.
+- `off_path(work)`: what nothing in the stack waits for (a state, a reference, /tf) is built and
+  published once the process has nothing else ready (iauv_common.ros.executor's `defer`), so that in a
+  container every node's command of a tick is out first.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
@@ -20,6 +25,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_policy_name_from_kind
 from rclpy.type_description_service import START_TYPE_DESCRIPTION_SERVICE_PARAM
 
+from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.qos import RELIABLE_PUBLISHER_DEPTH
 
 
@@ -30,6 +36,15 @@ class LeanNode(Node):
             overrides.append(Parameter(START_TYPE_DESCRIPTION_SERVICE_PARAM, value=False))
         options = {"start_parameter_services": False, **node_options, "parameter_overrides": overrides}
         super().__init__(name, **options)
+
+    def off_path(self, work: Callable[[], None]) -> None:
+        """Run `work` (which reads nothing the node changes later) when the node's executor, a
+        LeanExecutor, has nothing else ready; at once under any other executor, or none."""
+        executor = self.executor
+        if isinstance(executor, LeanExecutor):
+            executor.defer(work)
+        else:
+            work()
 
     def create_subscription(self, *args: object, event_callbacks: object = None, **kwargs: object) -> object:
         if event_callbacks is None:

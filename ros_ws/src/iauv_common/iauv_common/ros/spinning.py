@@ -86,9 +86,9 @@ def run_node(
     node whose parameters fail their schema exits with status 2 and one line per problem."""
     init_node_process(args)
     node = None
+    executor = LeanExecutor()
     try:
         node = factory()
-        executor = LeanExecutor()
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -98,6 +98,8 @@ def run_node(
         raise SystemExit(2) from None
     finally:
         if node is not None:
+            if node.context.ok():
+                executor.run_deferred()  # what the last tick left to publish off the critical path
             flush_publishers([node], flush_timeout)
             node.destroy_node()
         rclpy.try_shutdown()
