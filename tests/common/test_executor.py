@@ -16,6 +16,7 @@ from iauv_common.ros.lean_node import LeanNode
 from rclpy.context import Context
 from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
+from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from std_msgs.msg import Int32
 
@@ -43,6 +44,15 @@ def _spin(executor: LeanExecutor) -> threading.Thread:
     return thread
 
 
+def _spin_one_wait_after(executor: LeanExecutor, publishers: list[Publisher]) -> None:
+    """One message published on each of `publishers`, in their order, all delivered before one wait of
+    `executor`, which then spins once."""
+    for publisher in publishers:
+        publisher.publish(Int32(data=1))
+    time.sleep(0.2)
+    executor.spin_once(timeout_sec=1.0)
+
+
 def test_messages_of_one_wait_are_handled_in_subscription_order(context: Context) -> None:
     node = LeanNode("order", context=context)
     seen: list[str] = []
@@ -53,10 +63,7 @@ def test_messages_of_one_wait_are_handled_in_subscription_order(context: Context
     executor = LeanExecutor(context=context)
     executor.add_node(node)
     wait_for(lambda: all(p.get_subscription_count() == 1 for p in publishers.values()))
-    for name in ("third", "first", "second"):  # published out of order, all before one wait
-        publishers[name].publish(Int32(data=1))
-    time.sleep(0.2)
-    executor.spin_once(timeout_sec=1.0)
+    _spin_one_wait_after(executor, [publishers[name] for name in ("third", "first", "second")])  # out of order
     assert seen == ["first", "second", "third"]
     executor.shutdown()
     node.destroy_node()
@@ -156,10 +163,7 @@ def test_deferred_work_runs_after_the_messages_ready_with_it_and_before_the_next
     publishers = [node.create_publisher(Int32, name, 10) for name in ("first", "second")]
     executor.add_node(node)
     wait_for(lambda: all(p.get_subscription_count() == 1 for p in publishers))
-    for publisher in publishers:  # both delivered before the wait (as in the order test above)
-        publisher.publish(Int32(data=1))
-    time.sleep(0.2)
-    executor.spin_once(timeout_sec=1.0)
+    _spin_one_wait_after(executor, publishers)
     assert seen == ["first", "second"]  # the deferred work waits for a wait that finds nothing ready
     executor.spin_once(timeout_sec=0.01)
     assert seen == ["first", "second", "deferred"]
