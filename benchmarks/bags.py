@@ -5,7 +5,10 @@ time, IMU and joint states at 100 Hz, ...) as fast as the speed factor asks; the
 what reached the bag per wall second while the source published (measured from its first tick to its
 last, which a loaded machine makes longer than the nominal duration / speed), and whether anything was
 lost; its CPU per MB
-(a recorder idle for as long subtracted) beside mcap.Writer's writing the same messages in one process.
+(from the end of its own start-up, before the source starts, to its exit: the topics' discovery and
+subscriptions, the recording and the bag's end; less what a recorder that records nothing uses over
+as long, its shut-down included) beside mcap.Writer's writing the same messages in one process (the
+least of three runs).
 Replay timing: a recorded bag is replayed at rate 1 while a subscriber process notes when each IMU
 message arrives; the figure is the deviation of each received inter-message time from the recorded one
 (log times), p50, p99 and max.
@@ -31,12 +34,16 @@ from iauv_tools.environment import REPO
 IAUV = str(REPO / "scripts" / "iauv")
 SPEED = 4.0  # source sim seconds per wall second: 40 images/s, 37 MB/s offered
 DURATION = 20.0  # [s] of source sim time
+WRITER_RUNS = 3  # of the reference, mcap.Writer
+SETTLE_INTERVAL_S = 0.5
+SETTLED_CPU_S = 0.02  # an idle recorder's CPU in SETTLE_INTERVAL_S is a few ms (its timers)
 
 
 def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], float, float, float]:
     """The source's published counts, the wall time of the run, the source's publishing wall time [s]
-    (first tick to last) and the recorder's CPU time [s]."""
+    (first tick to last) and the recorder's CPU time [s] from the end of its start-up to its exit."""
     recorder = start_recorder(bag)
+    started_up = settled_cpu(recorder)
     start = time.monotonic()
     publishing = bag.with_name(f"{bag.name}.wall-time")
     source = subprocess.run(
@@ -49,7 +56,26 @@ def record(bag: Path, duration: float, speed: float) -> tuple[dict[str, int], fl
     )
     wall = time.monotonic() - start
     counts = json.loads(source.stdout.strip().splitlines()[-1])
-    return counts, wall, float(publishing.read_text()), stop_and_measure(recorder)
+    return counts, wall, float(publishing.read_text()), stop_and_measure(recorder) - started_up
+
+
+def process_cpu(pid: int) -> float:
+    """The CPU time [s] a process has used so far, user and system (/proc/PID/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def settled_cpu(recorder: subprocess.Popen) -> float:
+    """Once the recorder's start-up is over (less than SETTLED_CPU_S of CPU in SETTLE_INTERVAL_S), its
+    CPU time so far [s]."""
+    deadline = time.monotonic() + 60.0
+    used = process_cpu(recorder.pid)
+    while time.monotonic() < deadline:
+        time.sleep(SETTLE_INTERVAL_S)
+        before, used = used, process_cpu(recorder.pid)
+        if used - before < SETTLED_CPU_S:
+            return used
+    raise RuntimeError("the recorder was still busy starting up after 60 s")
 
 
 def stop_and_measure(recorder: subprocess.Popen) -> float:
@@ -65,11 +91,13 @@ def start_recorder(bag: Path) -> subprocess.Popen:
     return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
-def idle_recorder_cpu(bag: Path) -> float:
-    """CPU time [s] of a recorder that starts, records nothing as long as a recording lasts, and stops."""
+def idle_recorder_cpu(bag: Path, seconds: float) -> float:
+    """CPU time [s] of a recorder that records nothing, from the end of its start-up to its exit,
+    `seconds` [s] later."""
     recorder = start_recorder(bag)
-    time.sleep(3.0 + DURATION / SPEED)
-    return stop_and_measure(recorder)
+    started_up = settled_cpu(recorder)
+    time.sleep(seconds)
+    return stop_and_measure(recorder) - started_up
 
 
 def mcap_writer_cpu(bag: Path, target: Path) -> float:
@@ -88,6 +116,18 @@ def mcap_writer_cpu(bag: Path, target: Path) -> float:
             writer.add_message(channels[m.topic], m.log_time_ns, m.data, m.log_time_ns)
         writer.finish()
     return time.process_time() - started
+
+
+def best_mcap_writer_cpu(bag: Path, target: Path) -> tuple[float, float]:
+    """The least and the most CPU time [s] of WRITER_RUNS runs of `mcap_writer_cpu`, each after the
+    last one's file is deleted. Its cost varies with the state of the memory it writes into (which
+    page cache pages the kernel hands it: docs/architecture.md, "The recorder's data path"); the
+    least is the strictest reference for the recorder."""
+    runs = []
+    for _ in range(WRITER_RUNS):
+        target.unlink(missing_ok=True)
+        runs.append(mcap_writer_cpu(bag, target))
+    return min(runs), max(runs)
 
 
 RECEIVER = """
@@ -145,12 +185,16 @@ def run() -> dict[str, float]:
             f"record: source's publishing wall time (nominal {DURATION / SPEED:g}) [s]": publishing,
             "record: wall time of the whole run incl. start-up [s]": wall,
         }
-        writer_cpu = mcap_writer_cpu(bag, Path(directory) / "again.mcap")
-        recording_cpu = recorder_cpu - idle_recorder_cpu(Path(directory) / "idle")
+        writer_cpu, writer_cpu_most = best_mcap_writer_cpu(bag, Path(directory) / "again.mcap")
+        recorder_cpu -= idle_recorder_cpu(Path(directory) / "idle", wall)
+        megabytes = size / 1e6
         figures |= {
-            "record: recorder CPU per MB, its idle start-up subtracted [ms/MB]": 1e3 * recording_cpu / (size / 1e6),
-            "record: mcap.Writer CPU per MB, the same messages in one process [ms/MB]": 1e3 * writer_cpu / (size / 1e6),
-            "record: recorder / mcap.Writer CPU [-]": recording_cpu / writer_cpu,
+            "record: recorder CPU per MB, less an idle recorder's [ms/MB]": 1e3 * recorder_cpu / megabytes,
+            f"record: mcap.Writer CPU per MB, the same messages in one process, least of {WRITER_RUNS} [ms/MB]": (
+                1e3 * writer_cpu / megabytes
+            ),
+            f"record: mcap.Writer CPU per MB, most of {WRITER_RUNS} [ms/MB]": 1e3 * writer_cpu_most / megabytes,
+            "record: recorder / mcap.Writer CPU (its least) [-]": recorder_cpu / writer_cpu,
         }
         slow = Path(directory) / "timing"
         record(slow, 10.0, 1.0)

@@ -3,6 +3,9 @@ read, readable up to the last flush when the writer never closes (a killed recor
 
 from __future__ import annotations
 
+import ctypes
+import mmap
+import os
 import resource
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -16,7 +19,7 @@ from mcap.stream_reader import StreamReader
 from rosbags.highlevel import AnyReader
 
 from iauv_tools.bags.read import iter_messages, summarise
-from iauv_tools.bags.writer import CHUNK_SIZE, BagWriter, NoRoomError
+from iauv_tools.bags.writer import CHUNK_SIZE, RELEASE_BYTES, BagWriter, NoRoomError
 
 ZERO = {"sec": 0, "nsec": 0}
 QOS = [
@@ -73,6 +76,48 @@ def test_a_bag_never_closed_keeps_every_flushed_message(tmp_path: Path) -> None:
     summary = summarise(tmp_path / "bag")
     assert not summary.from_footer and summary.topics["/text"].count == 20
     assert len(list(iter_messages(tmp_path / "bag", {"/text"}))) == 20
+
+
+def resident_pages(path: Path) -> list[bool]:
+    """Which pages of the file are in the page cache (mincore(2) on a shared read-only mapping)."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.mmap.restype = ctypes.c_void_p
+    libc.mmap.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_long]
+    libc.munmap.argtypes = [ctypes.c_void_p, ctypes.c_size_t]
+    libc.mincore.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_char_p]
+    size = path.stat().st_size
+    vector = ctypes.create_string_buffer(-(-size // mmap.PAGESIZE))
+    with open(path, "rb") as stream:
+        address = libc.mmap(None, size, mmap.PROT_READ, mmap.MAP_SHARED, stream.fileno(), 0)
+        assert address not in (None, ctypes.c_void_p(-1).value), os.strerror(ctypes.get_errno())
+        try:
+            assert libc.mincore(address, size, vector) == 0, os.strerror(ctypes.get_errno())
+        finally:
+            libc.munmap(address, size)
+    return [bool(page & 1) for page in vector.raw]
+
+
+def file_system_type(path: Path) -> str:
+    """The type of the file system that holds `path` (the deepest mount point above it, /proc/self/mounts)."""
+    mounts = [line.split()[1:3] for line in Path("/proc/self/mounts").read_text().splitlines()]
+    above = [(point, kind) for point, kind in mounts if path.resolve().is_relative_to(point)]
+    return max(above, key=lambda mount: len(mount[0]))[1]
+
+
+def test_what_a_long_recording_wrote_leaves_the_page_cache_and_reads_back(tmp_path: Path) -> None:
+    if file_system_type(tmp_path) == "tmpfs":
+        pytest.skip("a tmpfs file is its page cache")
+    writer = BagWriter(tmp_path / "bag")
+    channel = writer.add_topic("/image", "std_msgs/msg/String", QOS)
+    big = bytes(300_000)
+    count = 3 * RELEASE_BYTES // len(big)
+    for k in range(count):
+        writer.write(channel, k * 10**8, big)
+    released_pages = writer.released_bytes // mmap.PAGESIZE
+    assert 2 * RELEASE_BYTES <= writer.released_bytes <= writer.stream.tell()
+    assert not any(resident_pages(writer.path)[:released_pages])
+    writer.close()
+    assert [m.data for m in iter_messages(tmp_path / "bag", {"/image"})] == [big] * count
 
 
 @contextmanager

@@ -62,6 +62,20 @@ def recorded_stamps(bag: Path) -> dict[str, list[int]]:
     return stamps
 
 
+def test_the_recorder_loads_type_supports_without_the_python_message_classes() -> None:
+    """Each recorded type's C type support comes from its package's library: the recorder imports no
+    message module of the types it records, so not numpy either (nor starts OpenBLAS's threads)."""
+    probe = (
+        "import sys\n"
+        "from iauv_tools.bags.recorder import type_support\n"
+        "for msgtype in ('sensor_msgs/msg/Imu', 'sensor_msgs/msg/Image', 'nav_msgs/msg/Odometry'):\n"
+        "    type_support(msgtype)\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('sensor_msgs', 'nav_msgs', 'numpy'))))\n"
+    )
+    completed = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, check=True)
+    assert completed.stdout.strip() == "[]"
+
+
 @pytest.fixture(scope="module")
 def long_recording(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, int], str]:
     """60 s of sim time with camera images (at twice the wall clock's pace: 30 s of recording)."""

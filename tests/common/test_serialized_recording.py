@@ -5,20 +5,21 @@ system time or with /clock's sim time."""
 
 from __future__ import annotations
 
+import ctypes
 import struct
 import time
 from collections.abc import Iterator
 
 import pytest
 import rclpy
-from iauv_common.ros._serialized_recording import ChunkBuilder, ChunkRecorder
+from iauv_common.ros._serialized_recording import ChunkBuilder, ChunkRecorder, message_type_support
 from iauv_common.ros.lean_node import LeanNode
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Int32, String
 
-from iauv_tools.bags.recorder import type_support
+from iauv_tools.bags.recorder import type_support, type_support_library
 from tests.support.ros_harness import lean_node, wait_for
 
 pytestmark = pytest.mark.process  # the ChunkRecorder's tests use DDS
@@ -75,6 +76,28 @@ def test_a_chunk_is_full_once_it_holds_more_than_the_chunk_size() -> None:
 def test_a_message_must_be_one_contiguous_buffer() -> None:
     with pytest.raises(ValueError):
         ChunkBuilder(100).add(1, 0, memoryview(bytes(8))[::2])
+
+
+def capsule_pointer(capsule: object) -> int:
+    get_pointer = ctypes.pythonapi.PyCapsule_GetPointer
+    get_pointer.restype, get_pointer.argtypes = ctypes.c_void_p, [ctypes.py_object, ctypes.c_char_p]
+    return get_pointer(capsule, None)  # unnamed, as rosidl's Python classes make them
+
+
+def test_a_type_support_from_its_library_is_the_one_its_python_class_holds() -> None:
+    for cls, msgtype in ((Clock, "rosgraph_msgs/msg/Clock"), (String, "std_msgs/msg/String")):
+        cls.__class__.__import_type_support__()
+        assert capsule_pointer(type_support(msgtype)) == capsule_pointer(cls._TYPE_SUPPORT)
+
+
+def test_a_type_support_that_is_not_in_the_library_is_refused() -> None:
+    library = str(type_support_library("std_msgs"))
+    with pytest.raises(ValueError, match="no type support for std_msgs/msg/Nothing"):
+        message_type_support(library, "std_msgs/msg/Nothing")
+    with pytest.raises(ValueError, match="not a message type name"):
+        message_type_support(library, "std_msgs/String")
+    with pytest.raises(ValueError, match="cannot load"):
+        message_type_support(library + ".missing", "std_msgs/msg/String")
 
 
 @pytest.fixture

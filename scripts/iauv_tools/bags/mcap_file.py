@@ -6,13 +6,13 @@ indexes, the summary offsets) and the footer with the summary's CRC.
 
 The chunks come built, by iauv_common.ros._serialized_recording: its ChunkRecorder (the recorder's
 data path, which takes the messages without Python) or its ChunkBuilder (BagWriter.write). So the
-per-message work is done once, in C++, and Python writes a chunk's bytes in two calls.
+per-message work is done once, in C++, and Python writes a chunk's bytes in two calls. The CRCs are
+zlib's CRC-32 (the specification's), computed by zlib-ng: 0.02 ms/MB against zlib's 0.21.
 """
 
 from __future__ import annotations
 
 import struct
-import zlib
 from collections import defaultdict
 from dataclasses import dataclass
 from typing import BinaryIO
@@ -21,6 +21,7 @@ from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import Channel, ChunkIndex, DataEnd, Footer, Header, Schema, Statistics, SummaryOffset
 from mcap.writer import MCAP0_MAGIC
+from zlib_ng import zlib_ng
 
 # A chunk record's fields up to its records: opcode, length, message start and end time, uncompressed
 # size and CRC, the compression ("": u32 length 0), the records' length.
@@ -105,7 +106,7 @@ class McapFile:
                 chunk.message_start_time,
                 chunk.message_end_time,
                 size,
-                zlib.crc32(chunk.records),
+                zlib_ng.crc32(chunk.records),
                 0,
                 size,
             )
@@ -174,7 +175,7 @@ class McapFile:
             offset.write(summary)
         data = summary.end()
         footer_fields = struct.pack("<BQQQ", Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start)
-        summary_crc = zlib.crc32(footer_fields, zlib.crc32(data))
+        summary_crc = zlib_ng.crc32(footer_fields, zlib_ng.crc32(data))
         self.stream.write(data)
         self.write_record(
             Footer(summary_start=summary_start, summary_offset_start=summary_offset_start, summary_crc=summary_crc)

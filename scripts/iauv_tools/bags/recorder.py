@@ -21,7 +21,6 @@ and to what the stack's nodes say they publish (such a simulator starts on its o
 
 from __future__ import annotations
 
-import importlib
 import re
 import sys
 import time
@@ -29,9 +28,10 @@ from datetime import datetime
 from pathlib import Path
 
 import rclpy
+from ament_index_python.packages import get_package_prefix
 from iauv_common import contract
 from iauv_common.message_definitions import known, stack_typestore
-from iauv_common.ros._serialized_recording import ChunkRecorder
+from iauv_common.ros._serialized_recording import ChunkRecorder, message_type_support
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER
@@ -85,18 +85,15 @@ def qos_duration(duration: Duration) -> dict[str, int]:
     return {"sec": sec, "nsec": nsec}
 
 
-def message_class(msgtype: str) -> type:
-    """The Python class of a ROS type name such as sensor_msgs/msg/Image."""
-    package, kind, name = msgtype.split("/")
-    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+def type_support_library(package: str) -> Path:
+    """The rosidl_typesupport_c library of a message package, found in the ament index as rosbag2 finds it."""
+    return Path(get_package_prefix(package)) / "lib" / f"lib{package}__rosidl_typesupport_c.so"
 
 
 def type_support(msgtype: str) -> object:
-    """The C type support (a capsule) of a ROS type name, from its Python class, as rclpy subscribes
-    with it."""
-    python_class = message_class(msgtype)
-    python_class.__class__.__import_type_support__()
-    return python_class._TYPE_SUPPORT
+    """The C type support (a capsule) of a ROS type name such as sensor_msgs/msg/Image, from its
+    package's library, without importing its Python message class."""
+    return message_type_support(str(type_support_library(msgtype.split("/")[0])), msgtype)
 
 
 class Recorder(LeanNode):

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import mmap
 import os
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -42,6 +43,13 @@ END_RESERVE_BYTES = 64 * 1024  # set aside for the end of a bag cut short (the e
 # cost more per MB: camera-sized messages (921 kB) with 200 small ones between them took 1.7-2.6 ms/MB
 # of CPU at 1 MiB and 3.6-4.9 ms/MB at 4 MiB.
 CHUNK_SIZE = 1024 * 1024
+# Once the file holds this much more than it has given back, it is written to disk and its pages
+# leave the page cache (`release_written`): a long recording does not fill the page cache, and the
+# pages it writes next are the ones it just gave back. Fresh ones cost much more where a VM hands
+# free memory back to its host (free page reporting), which then supplies each page anew on its
+# first touch: writing 200 MiB cost 2.1-3.3 ms/MB of system CPU into fresh page cache and
+# 0.32-0.40 ms/MB given back every 8 MiB (docs/architecture.md, "The recorder's data path").
+RELEASE_BYTES = 8 * 1024 * 1024
 
 
 class NoRoomError(OSError):
@@ -75,6 +83,7 @@ class BagWriter:
         self.chunk = ChunkBuilder(chunk_size)  # the messages given to `write`
         self.stream.flush()
         self.flushed_bytes = self.stream.tell()  # the file's length at the end of the last complete flush
+        self.released_bytes = 0  # the file's pages before this offset are on disk and out of the page cache
         self.schemas: dict[str, int] = {}
         self.hashes: dict[str, str] = {}
         self.topics: dict[int, tuple[str, str, list[QosDict]]] = {}
@@ -112,11 +121,26 @@ class BagWriter:
         """Write a finished chunk of the channels of this bag (counted in metadata.yaml at the next flush)."""
         with self.room():
             self.file.add_chunk(chunk)
+            self.release_written()
         for channel, count in chunk.counts.items():
             self.counts[channel] += count
         start = chunk.message_start_time
         self.start_ns = start if self.start_ns is None else min(self.start_ns, start)
         self.end_ns = max(self.end_ns, chunk.message_end_time)
+
+    def release_written(self) -> None:
+        """Once RELEASE_BYTES or more have been written since the last release, write the file to disk
+        and drop its whole pages up to the end from the page cache (the bag stays as it is; reading
+        it again reads it from disk)."""
+        end = self.stream.tell()
+        end -= end % mmap.PAGESIZE
+        if end - self.released_bytes < RELEASE_BYTES:
+            return
+        self.stream.flush()
+        descriptor = self.stream.fileno()
+        os.fdatasync(descriptor)
+        os.posix_fadvise(descriptor, self.released_bytes, end - self.released_bytes, os.POSIX_FADV_DONTNEED)
+        self.released_bytes = end
 
     def write_chunk_in_progress(self) -> None:
         """Write the chunk of the messages given to `write`, if it holds any."""

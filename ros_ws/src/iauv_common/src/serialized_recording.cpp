@@ -25,6 +25,8 @@
 #include <rmw/serialized_message.h>
 #include <rosidl_runtime_c/message_type_support_struct.h>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -206,6 +208,32 @@ class PythonChunkBuilder {
   ChunkBuilder builder_;
 };
 
+// The C type support of a message type (as sensor_msgs/msg/Image) from its package's
+// rosidl_typesupport_c library at `library`, as rosbag2 loads it (rosbag2_cpp::get_typesupport_handle):
+// without the type's Python message module, whose import (numpy included, which starts OpenBLAS's
+// threads) cost the recorder 0.26 s of CPU for five of the bench source's types and OpenBLAS 0.1 s more
+// (docs/architecture.md, "The recorder's data path"). The library stays loaded for the life of the process, as the subscriptions made with its type support need.
+py::capsule message_type_support(const std::string& library, const std::string& msgtype) {
+  const size_t first = msgtype.find('/');
+  const size_t second = first == std::string::npos ? std::string::npos : msgtype.find('/', first + 1);
+  if (second == std::string::npos || msgtype.find('/', second + 1) != std::string::npos) {
+    throw std::invalid_argument("not a message type name (package/msg/Name): " + msgtype);
+  }
+  const std::string symbol = "rosidl_typesupport_c__get_message_type_support_handle__" + msgtype.substr(0, first) +
+                             "__" + msgtype.substr(first + 1, second - first - 1) + "__" + msgtype.substr(second + 1);
+  void* handle = dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    throw std::invalid_argument("cannot load the type support of " + msgtype + ": " + dlerror());
+  }
+  using Getter = const rosidl_message_type_support_t* (*)();
+  const auto getter = reinterpret_cast<Getter>(dlsym(handle, symbol.c_str()));
+  if (getter == nullptr) {
+    throw std::invalid_argument("no type support for " + msgtype + " in " + library);
+  }
+  // Unnamed, as the _TYPE_SUPPORT capsules of rosidl's Python message classes, which rclpy takes.
+  return py::capsule(static_cast<const void*>(getter()));
+}
+
 struct Subscription {
   uint16_t channel;
   rcl_subscription_t handle;
@@ -215,7 +243,8 @@ class ChunkRecorder {
  public:
   // context, node: the addresses of an rclpy node's rcl_context_t and rcl_node_t
   // (Node.context.handle.pointer, Node.handle.pointer), which must outlive stop(). clock_type_support:
-  // None to stamp messages with the system time, or rosgraph_msgs/msg/Clock's _TYPE_SUPPORT capsule
+  // None to stamp messages with the system time, or rosgraph_msgs/msg/Clock's type support capsule
+  // (message_type_support, or the message class's _TYPE_SUPPORT)
   // to stamp them with the sim time of /clock (0 until the first /clock, as rclpy's clocks).
   ChunkRecorder(uintptr_t context, uintptr_t node, size_t chunk_size, const py::object& clock_type_support)
       : context_(reinterpret_cast<rcl_context_t*>(context)), node_(reinterpret_cast<rcl_node_t*>(node)), builder_(chunk_size) {
@@ -242,8 +271,8 @@ class ChunkRecorder {
 
   ~ChunkRecorder() { stop(); }
 
-  // Subscribe `channel` to `topic` with the message type's C type support (a message class's
-  // _TYPE_SUPPORT capsule) and a keep-last QoS of `depth`.
+  // Subscribe `channel` to `topic` with the message type's C type support (message_type_support, or
+  // a message class's _TYPE_SUPPORT capsule) and a keep-last QoS of `depth`.
   void subscribe(uint16_t channel, const std::string& topic, const py::capsule& type_support, bool reliable,
                  bool transient_local, size_t depth) {
     auto subscription = std::make_unique<Subscription>();
@@ -467,6 +496,8 @@ class ChunkRecorder {
 
 PYBIND11_MODULE(_serialized_recording, module) {
   module.doc() = "The recorder's data path on rcl, and the MCAP chunk layout every bag of the stack is written with.";
+  module.def("message_type_support", &message_type_support, py::arg("library"), py::arg("msgtype"),
+             "The C type support (a capsule) of a message type name, from its rosidl_typesupport_c library.");
   py::class_<Records>(module, "Records", py::buffer_protocol())
       .def_buffer([](Records& records) {
         const std::string& bytes = records.bytes();
