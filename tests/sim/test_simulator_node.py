@@ -453,6 +453,23 @@ BAD_COMMANDS = [
 ]
 
 
+def test_the_last_diagnostics_count_every_tick_stepped() -> None:
+    """At its end the simulator publishes diagnostics at once, whatever their rate (here one an hour:
+    none before)."""
+    with harness() as h:
+        simulator = h.simulator(diagnostics_rate=1.0 / 3600.0)
+        h.add(StubController(context=h.context, namespace="iauv"))
+        recorder = h.add(Recorder(h.context, {"diagnostics": (DiagnosticArray, RELIABLE)}))
+        assert wait_for(lambda: simulator.count_publishers("/iauv/arm/command") > 0)
+        run_simulator(simulator, 0.5)
+        assert not recorder.get("diagnostics")
+        simulator.publish_final_diagnostics()
+        assert wait_for(lambda: len(recorder.get("diagnostics")) == 1)
+        values = {kv.key: kv.value for kv in recorder.get("diagnostics")[-1].status[0].values}
+        assert int(values["ticks"]) == simulator.gate.timing()["ticks"] >= 50
+        assert float(values["sim_time"]) == pytest.approx(simulator.tick * 0.01)
+
+
 def test_bad_commands_are_rejected_counted_and_never_reach_the_state() -> None:
     with harness() as h:
         simulator = h.simulator(diagnostics_rate=50.0)

@@ -424,6 +424,11 @@ class Simulator(LeanNode):
                 values[f"publishers {topic}"] = str(publishers)
         return values
 
+    def publish_final_diagnostics(self) -> None:
+        """The diagnostics of every tick stepped, however soon after the last ones: what the process
+        publishes before it goes (docs/interfaces.md, "Diagnostics")."""
+        self.publish_diagnostics(self.tick * self.period_ns, force=True)
+
     def publish_diagnostics(self, now: int, force: bool = False) -> None:
         wall = time.monotonic()
         last_wall, last_tick = self.last_diagnostics
@@ -602,6 +607,7 @@ def main(args: list[str] | None = None, make: Callable[[], Simulator] = Simulato
             spinner[0].shutdown()
             spinner[1].join(timeout=5.0)
         if node is not None:
-            flush_publishers([node])  # the last ticks reach a recorder that runs behind
+            node.publish_final_diagnostics()
+            flush_publishers([node])  # the last ticks and diagnostics reach a recorder that runs behind
             node.destroy_node()
         rclpy.try_shutdown()
