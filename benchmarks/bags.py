@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from mcap.writer import CompressionType, Writer
 
-from iauv_tools.bags.read import iter_messages, summarise
+from iauv_tools.bags.read import RecordedMessage, iter_messages, summarise
 from iauv_tools.environment import REPO
 
 IAUV = str(REPO / "scripts" / "iauv")
@@ -100,10 +100,9 @@ def idle_recorder_cpu(bag: Path, seconds: float) -> float:
     return stop_and_measure(recorder) - started_up
 
 
-def mcap_writer_cpu(bag: Path, target: Path) -> float:
-    """CPU time [s] of mcap.Writer writing the bag's messages again in one process (chunked, CRCs, no
+def mcap_writer_cpu(messages: list[RecordedMessage], target: Path) -> float:
+    """CPU time [s] of mcap.Writer writing a bag's messages again in one process (chunked, CRCs, no
     compression, as the recorder writes), the messages already in memory."""
-    messages = list(iter_messages(bag))
     started = time.process_time()
     with open(target, "wb") as stream:
         writer = Writer(stream, compression=CompressionType.NONE)
@@ -123,10 +122,11 @@ def best_mcap_writer_cpu(bag: Path, target: Path) -> tuple[float, float]:
     last one's file is deleted. Its cost varies with the state of the memory it writes into (which
     page cache pages the kernel hands it: docs/architecture.md, "The recorder's data path"); the
     least is the strictest reference for the recorder."""
+    messages = list(iter_messages(bag))
     runs = []
     for _ in range(WRITER_RUNS):
         target.unlink(missing_ok=True)
-        runs.append(mcap_writer_cpu(bag, target))
+        runs.append(mcap_writer_cpu(messages, target))
     return min(runs), max(runs)
 
 

@@ -79,12 +79,11 @@ def recorded_qos(offered: str) -> QoSProfile:
     return profile
 
 
-def message_class(msgtype: str) -> type | None:
-    try:
-        package, kind, name = msgtype.split("/")
-        return getattr(importlib.import_module(f"{package}.{kind}"), name)
-    except (ValueError, ImportError, AttributeError):
-        return None
+def message_class(msgtype: str) -> type:
+    """The Python class of a ROS type name such as sensor_msgs/msg/Image; ValueError, ImportError or
+    AttributeError for a name that is none."""
+    package, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
 
 
 class Replayer(LeanNode):
@@ -94,8 +93,9 @@ class Replayer(LeanNode):
         super().__init__("replay", namespace="iauv_tools")
         self.publishers_by_topic: dict[str, Publisher] = {}
         for topic, (msgtype, offered) in sorted(topics.items()):
-            cls = message_class(msgtype)
-            if cls is None:
+            try:
+                cls = message_class(msgtype)
+            except (ValueError, ImportError, AttributeError):
                 self.get_logger().warning(f"{topic}: unknown message type '{msgtype}', skipped")
                 continue
             self.publishers_by_topic[topic] = self.create_publisher(

@@ -15,7 +15,6 @@ sees every topic (the protocol has no authentication).
 
 from __future__ import annotations
 
-import importlib
 import threading
 import time
 from collections import Counter
@@ -31,17 +30,12 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.subscription import Subscription
 
 from iauv_tools.bags.recorder import offered_qos
+from iauv_tools.bags.replay import message_class
 
 SKIP = set(contract.ROS_HOUSEKEEPING)
 IMAGE_TYPES = ("sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage")
 DISCOVERY_PERIOD = 0.5  # [s] new topics of the graph
 INTEREST_PERIOD = 0.1  # [s] how soon a client's subscription reaches the graph
-
-
-def message_class(msgtype: str) -> type:
-    """The Python class of a ROS type name such as sensor_msgs/msg/Image."""
-    package, kind, name = msgtype.split("/")
-    return getattr(importlib.import_module(f"{package}.{kind}"), name)
 
 
 class ClientInterest(ServerListener):
