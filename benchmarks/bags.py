@@ -4,11 +4,11 @@ Throughput: the source publishes its simulator-like traffic (640x480 rgb8 images
 time, IMU and joint states at 100 Hz, ...) as fast as the speed factor asks; the recorder's figures are
 what reached the bag per wall second while the source published (measured from its first tick to its
 last, which a loaded machine makes longer than the nominal duration / speed), and whether anything was
-lost; its CPU per MB
-(from the end of its own start-up, before the source starts, to its exit: the topics' discovery and
-subscriptions, the recording and the bag's end; less what a recorder that records nothing uses over
-as long, its shut-down included) beside mcap.Writer's writing the same messages in one process (the
-least of three runs).
+lost; its CPU per MB (from the end of its own start-up, before the source starts, to its exit: the
+topics' discovery and subscriptions, the recording and the bag's end; less what a recorder that
+records nothing uses over as long, its shut-down included) beside mcap.Writer's writing the same
+messages in one process, the messages already in memory (the least of its runs in several fresh
+processes, with glibc's allocator as it comes and tuned to keep its buffers on the heap).
 Replay timing: a recorded bag is replayed at rate 1 while a subscriber process notes when each IMU
 message arrives; the figure is the deviation of each received inter-message time from the recorded one
 (log times), p50, p99 and max.
@@ -34,7 +34,16 @@ from iauv_tools.environment import REPO
 IAUV = str(REPO / "scripts" / "iauv")
 SPEED = 4.0  # source sim seconds per wall second: 40 images/s, 37 MB/s offered
 DURATION = 20.0  # [s] of source sim time
-WRITER_RUNS = 3  # of the reference, mcap.Writer
+# The reference, mcap.Writer, runs WRITER_RUNS times in each of WRITER_PROCESSES fresh processes, with
+# glibc's allocator as it comes and with HEAP_ALLOCATOR. Its cost depends on where its growing chunk
+# buffers come from: mapped afresh for each chunk (the pages faulted in anew, which costs much more on
+# a VM that hands free memory back to its host), or kept on the heap. As it comes, a run costs either
+# about 0.5-0.7 ms/MB or twice that, from run to run and process to process; HEAP_ALLOCATOR keeps the
+# buffers on the heap, the fast kind (docs/architecture.md, "The recorder's data path"). The least of
+# all is the strictest reference for the recorder.
+WRITER_PROCESSES = 2
+WRITER_RUNS = 2
+HEAP_ALLOCATOR = {"MALLOC_MMAP_THRESHOLD_": str(64 << 20), "MALLOC_TRIM_THRESHOLD_": str(256 << 20)}
 SETTLE_INTERVAL_S = 0.5
 SETTLED_CPU_S = 0.02  # an idle recorder's CPU in SETTLE_INTERVAL_S is a few ms (its timers)
 
@@ -117,20 +126,37 @@ def mcap_writer_cpu(messages: list[RecordedMessage], target: Path) -> float:
     return time.process_time() - started
 
 
-def best_mcap_writer_cpu(bag: Path, target: Path) -> tuple[float, float]:
-    """The least and the most CPU time [s] of WRITER_RUNS runs of `mcap_writer_cpu`, each after the
-    last one's file is deleted. Its cost varies with the state of the memory it writes into (which
-    page cache pages the kernel hands it: docs/architecture.md, "The recorder's data path"); the
-    least is the strictest reference for the recorder."""
+def mcap_writer_runs(bag: Path, target: Path) -> list[float]:
+    """The CPU times [s] of WRITER_RUNS runs of `mcap_writer_cpu` in this process, each after the last
+    one's file is deleted."""
     messages = list(iter_messages(bag))
     runs = []
     for _ in range(WRITER_RUNS):
         target.unlink(missing_ok=True)
         runs.append(mcap_writer_cpu(messages, target))
-    return min(runs), max(runs)
+    return runs
 
 
-RECEIVER = """
+def mcap_writer_cpu_in_processes(bag: Path, target: Path, allocator: dict[str, str]) -> list[float]:
+    """The CPU times [s] of `mcap_writer_runs` in WRITER_PROCESSES fresh processes, with glibc's
+    allocator tuned by the environment variables `allocator`."""
+    runs: list[float] = []
+    for _ in range(WRITER_PROCESSES):
+        reference = subprocess.run(
+            [sys.executable, "-m", "benchmarks.bags", str(bag), str(target)],
+            cwd=REPO,
+            env=os.environ | allocator,
+            capture_output=True,
+            text=True,
+            timeout=600,
+            check=True,
+        )
+        runs += json.loads(reference.stdout)
+    target.unlink(missing_ok=True)
+    return runs
+
+
+RECEIVER = RECEIVER = """
 import sys, time, rclpy
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Imu
@@ -185,18 +211,31 @@ def run() -> dict[str, float]:
             f"record: source's publishing wall time (nominal {DURATION / SPEED:g}) [s]": publishing,
             "record: wall time of the whole run incl. start-up [s]": wall,
         }
-        writer_cpu, writer_cpu_most = best_mcap_writer_cpu(bag, Path(directory) / "again.mcap")
+        again = Path(directory) / "again.mcap"
+        as_it_comes = mcap_writer_cpu_in_processes(bag, again, {})
+        on_the_heap = mcap_writer_cpu_in_processes(bag, again, HEAP_ALLOCATOR)
+        writer_cpu = min(as_it_comes + on_the_heap)
         recorder_cpu -= idle_recorder_cpu(Path(directory) / "idle", wall)
         megabytes = size / 1e6
+        runs = f"{WRITER_PROCESSES * WRITER_RUNS} runs in {WRITER_PROCESSES} processes"
         figures |= {
             "record: recorder CPU per MB, less an idle recorder's [ms/MB]": 1e3 * recorder_cpu / megabytes,
-            f"record: mcap.Writer CPU per MB, the same messages in one process, least of {WRITER_RUNS} [ms/MB]": (
-                1e3 * writer_cpu / megabytes
+            f"record: mcap.Writer CPU per MB, glibc's allocator as it comes, least of {runs} [ms/MB]": (
+                1e3 * min(as_it_comes) / megabytes
             ),
-            f"record: mcap.Writer CPU per MB, most of {WRITER_RUNS} [ms/MB]": 1e3 * writer_cpu_most / megabytes,
-            "record: recorder / mcap.Writer CPU (its least) [-]": recorder_cpu / writer_cpu,
+            f"record: mcap.Writer CPU per MB, glibc's allocator as it comes, most of {runs} [ms/MB]": (
+                1e3 * max(as_it_comes) / megabytes
+            ),
+            f"record: mcap.Writer CPU per MB, its buffers kept on the heap, least of {runs} [ms/MB]": (
+                1e3 * min(on_the_heap) / megabytes
+            ),
+            "record: recorder / mcap.Writer CPU (the least of all its runs) [-]": recorder_cpu / writer_cpu,
         }
         slow = Path(directory) / "timing"
         record(slow, 10.0, 1.0)
         figures |= replay_timing(slow)
     return figures
+
+
+if __name__ == "__main__":  # one process of the reference: `mcap_writer_cpu_in_processes`
+    print(json.dumps(mcap_writer_runs(Path(sys.argv[1]), Path(sys.argv[2]))))

@@ -18,6 +18,8 @@ from mcap.records import Chunk
 from mcap.stream_reader import StreamReader
 from rosbags.highlevel import AnyReader
 
+from iauv_tools.bags import writer as writer_module
+from iauv_tools.bags.direct_file import DirectFile, open_direct
 from iauv_tools.bags.read import iter_messages, summarise
 from iauv_tools.bags.writer import CHUNK_SIZE, RELEASE_BYTES, BagWriter, NoRoomError
 
@@ -63,7 +65,7 @@ def test_a_closed_bag_reads_back_with_rosbags_and_our_reader(tmp_path: Path) -> 
     assert summary.duration_s == pytest.approx(0.19)
 
 
-def test_a_bag_never_closed_keeps_every_flushed_message(tmp_path: Path) -> None:
+def test_a_bag_never_closed_keeps_every_flushed_message(tmp_path: Path, bag_file: str) -> None:
     writer = BagWriter(tmp_path / "bag", chunk_size=1 << 30)
     channel = writer.add_topic("/text", "std_msgs/msg/String", QOS)
     data = strings(30)
@@ -104,18 +106,39 @@ def file_system_type(path: Path) -> str:
     return max(above, key=lambda mount: len(mount[0]))[1]
 
 
-def test_what_a_long_recording_wrote_leaves_the_page_cache_and_reads_back(tmp_path: Path) -> None:
+@pytest.fixture(params=["direct", "buffered"])
+def bag_file(request: pytest.FixtureRequest, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> str:
+    """The bag's .mcap file written past the page cache (O_DIRECT), or buffered as on a file system
+    that refuses O_DIRECT."""
+    if request.param == "buffered":
+        monkeypatch.setattr(writer_module, "open_direct", lambda path: None)
+    else:
+        probe = open_direct(tmp_path / "probe")
+        if probe is None:
+            pytest.skip(f"the file system of {tmp_path} ({file_system_type(tmp_path)}) refuses O_DIRECT")
+        probe.close()
+        (tmp_path / "probe").unlink()
+    return request.param
+
+
+def test_what_a_long_recording_wrote_leaves_the_page_cache_and_reads_back(tmp_path: Path, bag_file: str) -> None:
     if file_system_type(tmp_path) == "tmpfs":
         pytest.skip("a tmpfs file is its page cache")
     writer = BagWriter(tmp_path / "bag")
+    assert isinstance(writer.stream, DirectFile) == (bag_file == "direct")
     channel = writer.add_topic("/image", "std_msgs/msg/String", QOS)
     big = bytes(300_000)
     count = 3 * RELEASE_BYTES // len(big)
     for k in range(count):
         writer.write(channel, k * 10**8, big)
-    released_pages = writer.released_bytes // mmap.PAGESIZE
-    assert 2 * RELEASE_BYTES <= writer.released_bytes <= writer.stream.tell()
-    assert not any(resident_pages(writer.path)[:released_pages])
+    if bag_file == "buffered":
+        out_of_cache = writer.released_bytes
+        assert 2 * RELEASE_BYTES <= out_of_cache <= writer.stream.tell()
+    else:
+        writer.stream.flush()
+        out_of_cache = writer.path.stat().st_size
+        assert out_of_cache == writer.stream.tell() > 2 * RELEASE_BYTES
+    assert not any(resident_pages(writer.path)[: out_of_cache // mmap.PAGESIZE])
     writer.close()
     assert [m.data for m in iter_messages(tmp_path / "bag", {"/image"})] == [big] * count
 
@@ -131,7 +154,7 @@ def file_size_limit(size: int) -> Iterator[None]:
         resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
 
 
-def test_a_bag_with_no_room_left_is_cut_back_to_its_last_flush_and_reads(tmp_path: Path) -> None:
+def test_a_bag_with_no_room_left_is_cut_back_to_its_last_flush_and_reads(tmp_path: Path, bag_file: str) -> None:
     writer = BagWriter(tmp_path / "bag", chunk_size=1 << 30)
     channel = writer.add_topic("/text", "std_msgs/msg/String", QOS)
     data = strings(1)[0]

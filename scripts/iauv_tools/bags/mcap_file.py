@@ -15,7 +15,7 @@ from __future__ import annotations
 import struct
 from collections import defaultdict
 from dataclasses import dataclass
-from typing import BinaryIO
+from typing import Protocol
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
@@ -48,10 +48,18 @@ class BuiltChunk:
         return cls(memoryview(records), start, end, indexes, counts)
 
 
+class AppendStream(Protocol):
+    """What McapFile writes to: a binary file opened for writing (or bags.direct_file.DirectFile)."""
+
+    def write(self, data: bytes | memoryview, /) -> int: ...
+
+    def tell(self) -> int: ...
+
+
 class McapFile:
     """Writes one MCAP file to `stream` (which it does not close)."""
 
-    def __init__(self, stream: BinaryIO, profile: str, library: str) -> None:
+    def __init__(self, stream: AppendStream, profile: str, library: str) -> None:
         self.stream = stream
         self.schemas: list[Schema] = []
         self.channels: list[Channel] = []

@@ -2,7 +2,8 @@
 ros2, CDR messages, ros2msg schemas with the full definitions, chunk and summary CRCs), from serialized
 messages. No rclpy: the recorder, the bag benchmark and the tests share it. The MCAP file is written a
 chunk at a time (bags.mcap_file); the chunks come built from the recorder's data path (`add_chunk`)
-or are built here a message at a time (`write`).
+or are built here a message at a time (`write`). The file is written past the page cache where the
+file system allows it (bags.direct_file), else buffered with its pages released (`release_written`).
 
 Crash safety: `flush` closes the chunk in progress, writes it to the file and rewrites metadata.yaml,
 so that after a kill everything before the last flush is readable (`scripts/iauv bag info` rebuilds
@@ -31,6 +32,7 @@ from mcap.data_stream import RecordBuilder
 from mcap.records import DataEnd, Footer
 from mcap.writer import MCAP0_MAGIC
 
+from iauv_tools.bags.direct_file import DirectFile, open_direct
 from iauv_tools.bags.mcap_file import BuiltChunk, McapFile
 
 QosDict = dict[str, Any]
@@ -43,12 +45,12 @@ END_RESERVE_BYTES = 64 * 1024  # set aside for the end of a bag cut short (the e
 # cost more per MB: camera-sized messages (921 kB) with 200 small ones between them took 1.7-2.6 ms/MB
 # of CPU at 1 MiB and 3.6-4.9 ms/MB at 4 MiB.
 CHUNK_SIZE = 1024 * 1024
-# Once the file holds this much more than it has given back, it is written to disk and its pages
-# leave the page cache (`release_written`): a long recording does not fill the page cache, and the
-# pages it writes next are the ones it just gave back. Fresh ones cost much more where a VM hands
-# free memory back to its host (free page reporting), which then supplies each page anew on its
-# first touch: writing 200 MiB cost 2.1-3.3 ms/MB of system CPU into fresh page cache and
-# 0.32-0.40 ms/MB given back every 8 MiB (docs/architecture.md, "The recorder's data path").
+# Once a buffered file (one that is not a DirectFile) holds this much more than it has given back, it
+# is written to disk and its pages leave the page cache (`release_written`): a long recording does not
+# fill the page cache, and the pages it writes next are the ones it just gave back. Fresh ones cost
+# much more where a VM hands free memory back to its host (free page reporting), which then supplies
+# each page anew on its first touch: writing 200 MiB cost 2.1-3.3 ms/MB of system CPU into fresh page
+# cache and 0.30-0.40 ms/MB given back every 8 MiB (docs/architecture.md, "The recorder's data path").
 RELEASE_BYTES = 8 * 1024 * 1024
 
 
@@ -77,7 +79,8 @@ class BagWriter:
         self.path = folder / f"{folder.name}_0.mcap"
         self.reserve = folder / ".end-reserve"
         self.reserve.write_bytes(bytes(END_RESERVE_BYTES))
-        self.stream: BinaryIO = open(self.path, "wb")  # noqa: SIM115 - closed in close()
+        # Past the page cache where the file system allows it; else buffered, its pages released.
+        self.stream: DirectFile | BinaryIO = open_direct(self.path) or open(self.path, "wb")  # noqa: SIM115 - closed in close()
         self.chunk_size = chunk_size
         self.file = McapFile(self.stream, profile="ros2", library="iauv_tools")
         self.chunk = ChunkBuilder(chunk_size)  # the messages given to `write`
@@ -131,7 +134,9 @@ class BagWriter:
     def release_written(self) -> None:
         """Once RELEASE_BYTES or more have been written since the last release, write the file to disk
         and drop its whole pages up to the end from the page cache (the bag stays as it is; reading
-        it again reads it from disk)."""
+        it again reads it from disk). A DirectFile has no pages there."""
+        if isinstance(self.stream, DirectFile):
+            return
         end = self.stream.tell()
         end -= end % mmap.PAGESIZE
         if end - self.released_bytes < RELEASE_BYTES:
