@@ -1,9 +1,10 @@
-"""iauv_tools.launch.monitor: the orchestrator's monitor takes part in the start-up handshake and keeps
-the mission's phases, a restart among them."""
+"""iauv_tools.launch.monitor: the orchestrator's monitor takes part in the start-up handshake, keeps
+the mission's phases, a restart among them, and the simulator's diagnostics, its last ones noted."""
 
 from __future__ import annotations
 
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from iauv_common import contract
 from iauv_common.contract import Phase
 from iauv_common.ros.qos import LATCHED_PER_PUBLISHER, RELIABLE
@@ -52,3 +53,25 @@ def test_the_monitor_is_ready_once_a_phase_publisher_has_matched_it_and_keeps_ea
         ("TRACKING", 3.0),
     ]
     assert monitor.restarts == 1 and monitor.history[1]["reason"] == "TRACKING reason"
+
+
+def diagnostics(ticks: int, final: bool) -> DiagnosticArray:
+    status = DiagnosticStatus(name="iauv_sim: simulator", hardware_id="iauv_sim")
+    status.values = [KeyValue(key="ticks", value=str(ticks))]
+    if final:
+        status.values.append(KeyValue(key=contract.FINAL_DIAGNOSTICS_KEY, value="true"))
+    return DiagnosticArray(status=[status])
+
+
+def test_the_monitor_keeps_the_latest_diagnostics_and_notes_the_simulators_last() -> None:
+    with harness() as h:
+        monitor = h.add(MissionMonitor(context=h.context))
+        simulator = h.add(Node("simulator", namespace="iauv", context=h.context))
+        publisher = simulator.create_publisher(DiagnosticArray, contract.DIAGNOSTICS, RELIABLE)
+        assert wait_for(lambda: publisher.get_subscription_count() > 0)
+        publisher.publish(diagnostics(100, final=False))
+        assert wait_for(lambda: monitor.diagnostics_count == 1)
+        assert monitor.diagnostics == {"ticks": "100"} and not monitor.final_diagnostics
+        publisher.publish(diagnostics(142, final=True))
+        assert wait_for(lambda: monitor.final_diagnostics)
+        assert monitor.diagnostics_count == 2 and monitor.diagnostics["ticks"] == "142"

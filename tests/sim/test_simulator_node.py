@@ -15,6 +15,7 @@ import pinocchio as pin
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
+from iauv_common import contract
 from iauv_common.geodesy import geodetic_to_local
 from iauv_common.geometry import homogeneous, quaternion_to_matrix
 from iauv_common.robot_model import RobotModel
@@ -468,6 +469,7 @@ def test_the_last_diagnostics_count_every_tick_stepped() -> None:
         values = {kv.key: kv.value for kv in recorder.get("diagnostics")[-1].status[0].values}
         assert int(values["ticks"]) == simulator.gate.timing()["ticks"] >= 50
         assert float(values["sim_time"]) == pytest.approx(simulator.tick * 0.01)
+        assert values[contract.FINAL_DIAGNOSTICS_KEY] == "true"
 
 
 def test_bad_commands_are_rejected_counted_and_never_reach_the_state() -> None:
@@ -492,4 +494,5 @@ def test_bad_commands_are_rejected_counted_and_never_reach_the_state() -> None:
         ticks = int(final["ticks"])
         assert all(int(final[key]) >= ticks - 2 for key in expected), final  # one of each, every tick
         assert int(final["unanswered_ticks"]) == 0  # the stub's valid commands answered every tick
+        assert contract.FINAL_DIAGNOSTICS_KEY not in final  # periodic ones: the simulator goes on
         assert recorder.get("joint_states")[-1].effort[0] == pytest.approx(3.0)  # applied, after the rate limit

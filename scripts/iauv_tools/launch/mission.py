@@ -137,11 +137,11 @@ def stack_processes(config: MissionConfig, arguments: Any, files: dict[str, Path
     return [node_process(package, executable, executable, parameter_files, logs) for package, executable, _ in STACK]
 
 
-def wait_for_diagnostics(monitor: MissionMonitor, processes: list[NodeProcess], count: int, timeout: float) -> None:
-    """Until the monitor has had diagnostics after its first `count`, for at most `timeout` [s] (and no
-    longer than every one of `processes` runs as expected)."""
+def wait_until(condition: Callable[[], bool], processes: list[NodeProcess], timeout: float) -> None:
+    """Until `condition` holds, for at most `timeout` [s] (and no longer than every one of `processes`
+    runs as expected)."""
     deadline = time.monotonic() + timeout
-    while monitor.diagnostics_count == count and time.monotonic() < deadline and not first_unexpected_exit(processes):
+    while not condition() and time.monotonic() < deadline and not first_unexpected_exit(processes):
         time.sleep(0.01)
 
 
@@ -281,7 +281,8 @@ def run(arguments: Any, console: Console) -> int:
         )
         failure = follow(monitor, processes, config, say, started)
         if arguments.external_sim:  # not stopped by us, it publishes no diagnostics at its end: its next ones
-            wait_for_diagnostics(monitor, processes, monitor.diagnostics_count, 1.5)
+            count = monitor.diagnostics_count
+            wait_until(lambda: monitor.diagnostics_count > count, processes, 1.5)
     except KeyboardInterrupt:
         say("interrupted: shutting down")
         outcome["interrupted"] = True
@@ -289,10 +290,9 @@ def run(arguments: Any, console: Console) -> int:
         # Ignored from here on, interrupted or not (see iauv_common.ros.spinning.interrupt).
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
-        count = monitor.diagnostics_count
         stop_all([p for p in processes if p is not recorder])
-        if not arguments.external_sim:  # our simulator's diagnostics as it stopped, of every tick
-            wait_for_diagnostics(monitor, [], count, 1.0)
+        if not arguments.external_sim:  # our simulator's last diagnostics, as it stopped: of every tick
+            wait_until(lambda: monitor.final_diagnostics, [], 1.0)
         stop_all([recorder])
         reserve.unlink(missing_ok=True)
         executor.shutdown()

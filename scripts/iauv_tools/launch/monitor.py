@@ -40,6 +40,7 @@ class MissionMonitor(LeanNode):
         self.history: list[dict[str, Any]] = []
         self.diagnostics: dict[str, str] = {}
         self.diagnostics_count = 0
+        self.final_diagnostics = False  # the simulator's last diagnostics, as it stopped, are in
         self.stack_ready: Readiness | None = None
         self.restarts = 0
         # (wall [s, monotonic], sim [s]) at the first and the latest phase message of the session
@@ -98,6 +99,7 @@ class MissionMonitor(LeanNode):
                 with self.lock:
                     self.diagnostics = {kv.key: kv.value for kv in status.values}
                     self.diagnostics_count += 1
+                    self.final_diagnostics |= self.diagnostics.get(contract.FINAL_DIAGNOSTICS_KEY) == "true"
 
     def on_stack_ready(self, message: Readiness) -> None:
         self.stack_ready = message

@@ -74,6 +74,7 @@ JOINT_STATES = "joint_states"  # the tick
 ROBOT_DESCRIPTION = "robot_description"
 SIMULATOR_INFO = "simulator/info"  # contract v2: version, stepping, session
 DIAGNOSTICS = "diagnostics"
+FINAL_DIAGNOSTICS_KEY = "final"  # "true" on the simulator's last diagnostics, as it stops (contract v2)
 SCENE_MARKERS = "scene/markers"
 CLOCK = "/clock"
 TF = "/tf"

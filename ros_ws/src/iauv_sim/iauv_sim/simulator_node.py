@@ -427,14 +427,18 @@ class Simulator(LeanNode):
     def publish_final_diagnostics(self) -> None:
         """The diagnostics of every tick stepped, however soon after the last ones: what the process
         publishes before it goes (docs/interfaces.md, "Diagnostics")."""
-        self.publish_diagnostics(self.tick * self.period_ns, force=True)
+        self.publish_diagnostics(self.tick * self.period_ns, final=True)
 
-    def publish_diagnostics(self, now: int, force: bool = False) -> None:
+    def publish_diagnostics(self, now: int, final: bool = False) -> None:
+        """The diagnostics at `now` [ns of sim time], if they are due at diagnostics_rate or `final`
+        (marked so: the simulator's last, as it stops)."""
         wall = time.monotonic()
         last_wall, last_tick = self.last_diagnostics
-        if not force and wall - last_wall < 1.0 / self.config.diagnostics_rate:
+        if not final and wall - last_wall < 1.0 / self.config.diagnostics_rate:
             return
         values = self.timing_values()
+        if final:
+            values[contract.FINAL_DIAGNOSTICS_KEY] = "true"
         values["real_time_factor"] = (
             f"{(self.tick - last_tick) * self.period_ns * 1e-9 / max(wall - last_wall, 1e-9):.3f}"
         )
