@@ -44,14 +44,28 @@ def test_pieces_of_any_size_read_back_whole_after_every_flush_and_after_close(
     assert path.read_bytes() == written
 
 
-def test_a_file_flushed_with_nothing_new_stays_as_it_is(direct: DirectFile, tmp_path: Path) -> None:
+def test_a_flush_with_nothing_new_writes_nothing(
+    direct: DirectFile, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    writes: list[int] = []
+    real_pwrite = os.pwrite
+
+    def counted(descriptor: int, data: memoryview, offset: int) -> int:
+        writes.append(offset)
+        return real_pwrite(descriptor, data, offset)
+
+    monkeypatch.setattr(direct_file.os, "pwrite", counted)
     direct.flush()
-    assert (tmp_path / "file").stat().st_size == 0
+    assert (tmp_path / "file").stat().st_size == 0 and not writes
     direct.write(b"abc")
     direct.flush()
     direct.flush()
+    direct.write(b"")
+    direct.flush()
+    assert writes == [0]  # the partial block, once
     direct.write(b"def")
     direct.close()
+    assert writes == [0, 0]  # the same block again, whole
     assert (tmp_path / "file").read_bytes() == b"abcdef"
 
 

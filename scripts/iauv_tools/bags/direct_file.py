@@ -37,12 +37,14 @@ class DirectFile:
         self.view = memoryview(self.staging)
         self.offset = 0  # [B] where staging[0] goes in the file (a multiple of BLOCK)
         self.fill = 0  # [B] of staging in use
+        self.unflushed = False  # written to since the last flush
         self.closed = False
 
     def write(self, data: bytes | bytearray | memoryview) -> int:
         """Append `data`; whenever the staging buffer is full, it goes to the disk."""
         source = memoryview(data).cast("B")
         size = len(source)
+        self.unflushed |= size > 0
         while source:
             taken = min(len(source), STAGING_BYTES - self.fill)
             self.view[self.fill : self.fill + taken] = source[:taken]
@@ -63,7 +65,11 @@ class DirectFile:
 
     def flush(self) -> None:
         """Write everything to the file: the whole blocks, then the last one padded, and cut the file
-        back to its length. The last block's bytes stay at the start of the staging buffer."""
+        back to its length. The last block's bytes stay at the start of the staging buffer. Nothing is
+        written if nothing was since the last flush."""
+        if not self.unflushed:
+            return
+        self.unflushed = False
         whole = self.fill - self.fill % BLOCK
         if self.fill > whole:
             padded = whole + BLOCK
