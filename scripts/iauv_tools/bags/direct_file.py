@@ -10,7 +10,8 @@ cache with its pages written back and dropped every 8 MiB (the release BagWriter
 O_DIRECT writes whole blocks at block-aligned offsets. `flush` therefore writes the last, partial
 block padded with zeros and then cuts the file back to its true length; the next piece starts by
 writing that block again, whole. Between two flushes up to STAGING_BYTES are in this process's memory
-only, as they were in a buffered file's buffer; after `flush` the file holds everything written.
+only (a buffered file keeps only its buffer so, and the page cache holds the rest); after `flush` the
+file holds everything written, which is what a bag promises of a killed recorder (bags.writer).
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ STAGING_BYTES = 8 * 1024 * 1024
 
 
 class DirectFile:
-    """A new file at `path`, written with O_DIRECT; `open_direct` makes one where the file system allows it."""
+    """The file open with O_DIRECT on `descriptor`, written from its start; `open_direct` makes one
+    where the file system allows it."""
 
     def __init__(self, descriptor: int) -> None:
         self.descriptor = descriptor
