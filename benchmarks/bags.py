@@ -156,7 +156,7 @@ def mcap_writer_cpu_in_processes(bag: Path, target: Path, allocator: dict[str, s
     return runs
 
 
-RECEIVER = RECEIVER = """
+RECEIVER = """
 import sys, time, rclpy
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Imu
