@@ -70,7 +70,8 @@ def test_every_tick_is_answered_and_no_command_is_refused(mission: dict[str, Any
     timing = json.loads((mission["out"] / "mission.json").read_text())["timing"]
     assert timing["ticks"] >= 2000 and timing["unanswered_ticks"] == 0
     outcome = json.loads((mission["out"] / "mission.json").read_text())
-    assert abs(timing["ticks"] - outcome["sim_time"] / 0.01) <= 1  # the diagnostics at the end: every tick
+    # the diagnostics at the end: every tick (tick k's sim time is k * 10 ms, counted in whole ticks)
+    assert abs(timing["ticks"] - round(outcome["sim_time"] / 0.01)) <= 1
     assert timing["refused"] == {} and timing["rejected"] == {} and timing["safe_state"] == []
     assert timing["real_time_factor_over_run"] > 0  # finite: the run's sim time over its wall time
     assert mission["metrics"]["timing"] == timing
