@@ -65,6 +65,38 @@ def test_a_closed_bag_reads_back_with_rosbags_and_our_reader(tmp_path: Path) -> 
     assert summary.duration_s == pytest.approx(0.19)
 
 
+def test_metadata_yaml_is_what_yaml_text_writes_of_its_content(tmp_path: Path) -> None:
+    """The writer writes each topic's lines once (writer.topic_entry_text) and the counts at each flush:
+    the file must be exactly the whole document as yaml_text writes it, with no topic and with several."""
+    writer = BagWriter(tmp_path / "bag")
+    path = tmp_path / "bag" / "metadata.yaml"
+
+    def written() -> dict:
+        text = path.read_text()
+        content = yaml.safe_load(text)
+        assert text == writer_module.yaml_text(content)
+        return content["rosbag2_bagfile_information"]
+
+    writer.flush()
+    assert written()["topics_with_message_count"] == []
+    two_profiles = [QOS[0], {**QOS[0], "depth": 1, "reliability": "best_effort"}]
+    text_channel = writer.add_topic("/text", "std_msgs/msg/String", two_profiles)
+    other_channel = writer.add_topic("/other", "std_msgs/msg/String", QOS)
+    data = strings(5)
+    for k in range(3):
+        writer.write(text_channel, 10**9 + k, data[k])
+    writer.flush()
+    topics = written()["topics_with_message_count"]
+    assert [(t["topic_metadata"]["name"], t["message_count"]) for t in topics] == [("/text", 3), ("/other", 0)]
+    assert topics[0]["topic_metadata"]["offered_qos_profiles"] == two_profiles
+    assert topics[1]["topic_metadata"]["type_description_hash"].startswith("RIHS01_")
+    writer.write(other_channel, 2 * 10**9, data[3])
+    writer.close()
+    metadata = written()
+    assert [t["message_count"] for t in metadata["topics_with_message_count"]] == [3, 1]
+    assert metadata["message_count"] == 4
+
+
 def test_a_bag_never_closed_keeps_every_flushed_message(tmp_path: Path, bag_file: str) -> None:
     writer = BagWriter(tmp_path / "bag", chunk_size=1 << 30)
     channel = writer.add_topic("/text", "std_msgs/msg/String", QOS)
