@@ -1,17 +1,21 @@
 """iauv_tools.launch.monitor: the orchestrator's monitor takes part in the start-up handshake, keeps
-the mission's phases, a restart among them, and the simulator's diagnostics, its last ones noted."""
+the mission's phases (taken as they have come, not waited on one by one), a restart among them, and
+the simulator's diagnostics, its last ones noted."""
 
 from __future__ import annotations
+
+import time
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from iauv_common import contract
 from iauv_common.contract import Phase
+from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.qos import LATCHED_PER_PUBLISHER, RELIABLE
 from rclpy.node import Node
 
 from iauv_msgs.msg import MissionPhase, Readiness
-from iauv_tools.launch.monitor import MONITOR, MissionMonitor
+from iauv_tools.launch.monitor import MONITOR, PHASE_DEPTH, MissionMonitor
 from tests.support.ros_harness import Recorder, harness, wait_for
 
 pytestmark = pytest.mark.process
@@ -53,6 +57,29 @@ def test_the_monitor_is_ready_once_a_phase_publisher_has_matched_it_and_keeps_ea
         ("TRACKING", 3.0),
     ]
     assert monitor.restarts == 1 and monitor.history[1]["reason"] == "TRACKING reason"
+
+
+def test_the_monitor_takes_the_phases_that_have_come_in_order_without_waiting_on_each() -> None:
+    """The sequencer publishes the phase at every tick: the monitor's executor waits on no phase reader,
+    and a poll takes a burst of them in order, each with the wall time it was received at."""
+    with harness() as h:
+        monitor = h.add(MissionMonitor(context=h.context))
+        assert f"{contract.NAMESPACE}/{contract.MISSION_PHASE}" not in {s.topic_name for s in monitor.subscriptions}
+        assert f"{contract.NAMESPACE}/{contract.DIAGNOSTICS}" in {s.topic_name for s in monitor.subscriptions}
+        # a LeanNode's reliable writer keeps RELIABLE_PUBLISHER_DEPTH samples: on a loaded machine a
+        # burst overflows the shared-memory port, and what was dropped there is sent again from it
+        sequencer = h.add(LeanNode("sequencer", namespace="iauv", context=h.context))
+        publisher = sequencer.create_publisher(MissionPhase, contract.MISSION_PHASE, RELIABLE)
+        assert wait_for(lambda: publisher.get_subscription_count() > 0)
+        before = time.time()
+        burst = [phase(0.01 * k, Phase.NAVIGATION, 0.01, 1) for k in range(1, PHASE_DEPTH // 2)]
+        burst += [phase(0.01 * k, Phase.TRACKING, 5.0, 2) for k in range(PHASE_DEPTH // 2, PHASE_DEPTH)]
+        for message in burst:
+            publisher.publish(message)
+        assert wait_for(lambda: monitor.sim_time == pytest.approx(0.01 * (PHASE_DEPTH - 1)))
+        assert [t["phase"] for t in monitor.history] == ["NAVIGATION", "TRACKING"] and monitor.restarts == 0
+        assert before <= monitor.session_start[0] <= monitor.latest[0] <= time.time()
+        assert monitor.session_start[1] == pytest.approx(0.01)
 
 
 def diagnostics(ticks: int, final: bool) -> DiagnosticArray:

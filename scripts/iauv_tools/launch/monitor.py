@@ -6,12 +6,19 @@ sequencer: ready once the sequencer's mission/phase publisher has matched its su
 topic is volatile, so a monitor matched after NAVIGATION was published would never see the mission's
 first phases, and mission.json would lack them (it once began at POSITIONING, and a restart went
 unnoticed).
+
+The sequencer publishes the phase at every tick; the monitor takes what has come every
+PHASE_POLL_PERIOD instead of being woken for each message (its reader is on a node of its own that
+no executor waits on, and keeps PHASE_DEPTH messages, 5 s of ticks at 2x real time): the
+orchestrator's CPU per tick fell from 0.97-1.09 to 0.80-0.85 ms (`scripts/iauv bench mission`'s
+figure, start-up included, three alternated pairs on a slow 2-core host). What it does with a phase
+(the history, the end of the mission, the progress line) needs it within 50 ms, not 10. The wall
+time of a phase message is when it was received (its message info), not when it was taken.
 """
 
 from __future__ import annotations
 
 import threading
-import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -30,6 +37,8 @@ MONITOR_NAME = "mission_monitor"
 MONITOR = f"{NAMESPACE}/{MONITOR_NAME}"  # its fully qualified name, among the sequencer's participants
 # A phase message this much older than the latest one [s] starts a new session (the simulator restarted).
 RESTART_STEP_BACK = 0.5
+PHASE_POLL_PERIOD = 0.05  # [s, steady] how often the phase messages that have come are taken
+PHASE_DEPTH = 1000  # phase messages the reader keeps between two takes (module docstring)
 
 
 class MissionMonitor(LeanNode):
@@ -43,17 +52,19 @@ class MissionMonitor(LeanNode):
         self.final_diagnostics = False  # the simulator's last diagnostics, as it stopped, are in
         self.stack_ready: Readiness | None = None
         self.restarts = 0
-        # (wall [s, monotonic], sim [s]) at the first and the latest phase message of the session
+        # (wall [s, system clock, as received], sim [s]) at the first and the latest phase message of the session
         self.session_start: tuple[float, float] | None = None
         self.latest: tuple[float, float] | None = None
         self.abort_pub = self.create_publisher(String, contract.MISSION_ABORT, RELIABLE)
         self.readiness_pub = self.create_publisher(Readiness, contract.NODE_READY, LATCHED)
-        self.phase_sub = self.create_subscription(
+        self.phase_reader = LeanNode(f"{MONITOR_NAME}_phases", namespace=NAMESPACE, context=self.context)
+        self.phase_sub = self.phase_reader.create_subscription(
             MissionPhase,
             contract.MISSION_PHASE,
-            self.on_phase,
-            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+            lambda _message: None,  # never called: take_phases takes the messages
+            QoSProfile(depth=PHASE_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
         )
+        self.create_timer(PHASE_POLL_PERIOD, self.take_phases, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.create_subscription(DiagnosticArray, contract.DIAGNOSTICS, self.on_diagnostics, RELIABLE)
         self.create_subscription(Readiness, contract.STACK_READY, self.on_stack_ready, LATCHED)
         self.announced: bool | None = None
@@ -74,14 +85,26 @@ class MissionMonitor(LeanNode):
         if ready:
             self.readiness_poll.cancel()
 
-    def on_phase(self, message: MissionPhase) -> None:
+    def destroy_node(self) -> None:
+        self.phase_reader.destroy_node()
+        super().destroy_node()
+
+    def take_phases(self) -> None:
+        """Every phase message come since the last take, in order."""
+        handle = self.phase_sub.handle
+        with handle:
+            while (taken := handle.take_message(MissionPhase, False)) is not None:
+                self.on_phase(taken[0], taken[1]["received_timestamp"] * 1e-9)
+
+    def on_phase(self, message: MissionPhase, received: float) -> None:
+        """One phase message, received at `received` [s, system clock]."""
         with self.lock:
             stamp = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
             if self.phase is not None and stamp + RESTART_STEP_BACK < self.sim_time:
                 self.restarts += 1
                 self.history.append({"time": stamp, "phase": "RESTART", "reason": "the simulator restarted"})
                 self.session_start = None
-            self.latest = (time.monotonic(), stamp)
+            self.latest = (received, stamp)
             if self.session_start is None:
                 self.session_start = self.latest
             changed = self.phase is None or (message.phase, message.transitions) != (
