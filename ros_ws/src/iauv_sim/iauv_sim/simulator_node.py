@@ -23,9 +23,16 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
 from iauv_common import contract
 from iauv_common.contract import ARM_JOINTS, CONTRACT_VERSION, FINGER_JOINTS, FINGERS
-from iauv_common.geometry import homogeneous, rotation_about
+from iauv_common.geometry import homogeneous, matrix_to_quaternion, rotation_about
 from iauv_common.parameter_files import package_defaults
-from iauv_common.ros.conversions import odometry, stamp_of, to_stamp, transform_of_matrix, transform_stamped
+from iauv_common.ros.conversions import (
+    odometry,
+    refill_transform,
+    stamp_of,
+    to_stamp,
+    transform_of_matrix,
+    transform_stamped,
+)
 from iauv_common.ros.lean_node import LeanNode
 from iauv_common.ros.parameters import node_config
 from iauv_common.ros.qos import LATCHED, LATCHED_PER_PUBLISHER, LIVELINESS_WATCH, RELIABLE, SENSOR
@@ -129,6 +136,10 @@ class Simulator(LeanNode):
         self.fixed_edges = tuple(e for e in edges if e.fixed)
         self.moving_edges = tuple(e for e in edges if not e.fixed)
         self.moving_links = links_of(self.moving_edges)
+        frames = [(contract.WORLD, contract.GROUND_TRUTH_BASE), (contract.WORLD, contract.OBJECT)]
+        frames += [(e.parent, e.child) for e in self.moving_edges]
+        identity = np.array([0.0, 0.0, 0.0, 1.0])  # (x, y, z, w): filled in at each tick
+        self.true_tf = TFMessage(transforms=[transform_stamped(0, *f, np.zeros(3), identity) for f in frames])
 
         self.clock_pub = self.create_publisher(Clock, contract.CLOCK, RELIABLE)
         self.gps_pub = self.create_publisher(NavSatFix, contract.GPS, SENSOR)
@@ -191,17 +202,18 @@ class Simulator(LeanNode):
         return TFMessage(transforms=transforms)
 
     def true_transforms(self, now: int) -> TFMessage:
-        """The true vehicle (world -> ground_truth/base_link), the moving joints and the object."""
+        """The true vehicle (world -> ground_truth/base_link), the object and the moving joints, in the
+        message kept for them (`true_tf`: its frames set once, the rest filled in at each tick)."""
         model = self.model
         placements = dict(zip(self.moving_links, model.core.frame_placements(list(self.moving_links)), strict=True))
         v, o = model.vehicle_state(), model.object_state()
-        transforms = [
-            transform_stamped(now, contract.WORLD, contract.GROUND_TRUTH_BASE, v.position, v.orientation),
-            transform_stamped(now, contract.WORLD, contract.OBJECT, o.position, o.orientation),
-        ]
-        for edge, matrix in zip(self.moving_edges, edge_transforms(self.moving_edges, placements), strict=True):
-            transforms.append(transform_of_matrix(now, edge.parent, edge.child, matrix))
-        return TFMessage(transforms=transforms)
+        stamp = to_stamp(now)
+        vehicle, obj, *joints = self.true_tf.transforms
+        refill_transform(vehicle, stamp, v.position, v.orientation)
+        refill_transform(obj, stamp, o.position, o.orientation)
+        for message, matrix in zip(joints, edge_transforms(self.moving_edges, placements), strict=True):
+            refill_transform(message, stamp, matrix[:3, 3], matrix_to_quaternion(matrix[:3, :3]))
+        return self.true_tf
 
     def reject(self, topic: str, fault: Fault, detail: str) -> None:
         key = (topic, fault)

@@ -73,10 +73,17 @@ def set_pose_from(target: Pose, pose: pin.SE3) -> None:
 def transform_stamped(time_ns: int, parent: str, child: str, position: Array, orientation: Array) -> TransformStamped:
     """The pose of `child` in `parent` as tf carries it: position [m], quaternion (x, y, z, w)."""
     message = TransformStamped()
-    message.header.stamp = to_stamp(time_ns)
     message.header.frame_id, message.child_frame_id = parent, child
-    set_transform(message.transform, position, orientation)
+    refill_transform(message, to_stamp(time_ns), position, orientation)
     return message
+
+
+def refill_transform(message: TransformStamped, stamp: Time, position: Array, orientation: Array) -> None:
+    """A kept TransformStamped, its frames as they are, at `stamp` with this position [m] and quaternion
+    (x, y, z, w): a message filled in place costs about a quarter of a new one (its header, transform
+    and their parts are Python objects, each made through its setters)."""
+    message.header.stamp = stamp
+    set_transform(message.transform, position, orientation)
 
 
 def set_transform(target: Transform, position: Array, orientation: Array) -> None:
