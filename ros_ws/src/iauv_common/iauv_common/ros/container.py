@@ -4,9 +4,10 @@ hosts components (`scripts/iauv run iauv_common container MODULE:CLASS ... [--ro
 The nodes share the process's ROS arguments: a namespace remap applies to all of them, and a
 --params-file entry applies to the node whose fully qualified name it carries. Messages between them
 still go through the middleware (rclpy has no intra-process transport), but in one participant and
-without a process switch; docs/architecture.md gives the measured difference. With use_sim_time the
-nodes share one /clock subscription (share_sim_time): each of its own would deserialise every tick's
-/clock once more.
+without a process switch; docs/architecture.md gives the measured difference. Their subscriptions to
+one topic with one type and QoS share one reader (iauv_common.ros.shared_subscriptions): the five
+ticked nodes' joint_states, say, are taken and converted once. With use_sim_time the nodes share one
+/clock subscription (share_sim_time): each of its own would deserialise every tick's /clock once more.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from rclpy.parameter import Parameter
 from rclpy.time_source import TimeSource
 from rclpy.utilities import remove_ros_args
 
+from iauv_common.ros import shared_subscriptions
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.spinning import flush_publishers, init_node_process, report_configuration_error
 from iauv_common.validation import ConfigurationError
@@ -61,6 +63,7 @@ def main(args: list[str] | None = None) -> None:
         print(f"container: {error}", file=sys.stderr)
         raise SystemExit(2) from None
     init_node_process(argv)
+    shared_subscriptions.enable()
     nodes: list[Node] = []
     executor = LeanExecutor()
     try:

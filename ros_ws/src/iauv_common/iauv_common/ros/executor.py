@@ -7,7 +7,10 @@ own wake-up).
 This executor waits on one rcl wait set holding every subscription, timer, service, guard condition
 and waitable of its nodes, and then handles everything that is ready in that wait, in creation order
 (so that, within a node, the messages of one tick are handled in the order their subscriptions were
-made). Callbacks run in the spinning thread; coroutine callbacks are not supported (the stack has none).
+made); where the process shares readers (iauv_common.ros.shared_subscriptions), it takes every ready
+message first and then calls every callback they go to in the order of their subscriptions, as if each
+had a reader of its own. Callbacks run in the spinning thread; coroutine callbacks are not supported
+(the stack has none).
 
 The wait set, the entity lists, their handles and the in-use marks on them are kept from one wait to
 the next and looked at again only after the executor was woken: rclpy wakes it whenever a node or an
@@ -48,8 +51,18 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.subscription import Subscription
 from rclpy.utilities import timeout_sec_to_nsec
 
+from iauv_common.ros import shared_subscriptions
+
 EVENT_POLL_PERIOD = 0.5  # s, steady: how often the QoS event handlers are waited on
 DEFERRAL_LIMIT = 0.005  # s, steady: deferred work runs before the next wait once it has waited this long
+
+
+def _take(subscription: Subscription) -> tuple | None:
+    """The subscription's next message and its info, or None."""
+    try:
+        return subscription.handle.take_message(subscription.msg_type, subscription.raw)
+    except RuntimeError as error:
+        raise RuntimeError(f"{subscription.topic_name}: {error}") from error
 
 
 def _run(result: object) -> None:
@@ -84,6 +97,8 @@ class _Entities:
     timer_of: dict = field(default_factory=dict)
     service_of: dict = field(default_factory=dict)
     guard_of: dict = field(default_factory=dict)  # the nodes' guard conditions that have a callback
+    # where the process shares readers: each subscription's callbacks (shared_subscriptions.Subscriber)
+    subscribers_of: dict | None = None
 
     def index(self, node_guards: list) -> None:
         self.subscription_handles = [s.handle for s in self.subscriptions]
@@ -94,6 +109,9 @@ class _Entities:
         self.timer_of = {t.handle.pointer: t for t in self.timers}
         self.service_of = {s.handle.pointer: s for s in self.services}
         self.guard_of = {g.handle.pointer: g for g in node_guards if g.callback is not None}
+        sharing = shared_subscriptions.active()
+        if sharing is not None and sharing.readers:
+            self.subscribers_of = {s.handle.pointer: sharing.subscribers(s) for s in self.subscriptions}
 
 
 class LeanExecutor(Executor):
@@ -255,17 +273,27 @@ class LeanExecutor(Executor):
             if timer.handle.is_timer_ready():
                 timer.handle.call_timer()
                 timer.callback()
-        for pointer in ready_subscriptions:
-            subscription = e.subscription_of[pointer]
-            try:
-                taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
-            except RuntimeError as error:
-                raise RuntimeError(f"{subscription.topic_name}: {error}") from error
-            if taken is not None:
-                if subscription._callback_type is Subscription.CallbackType.MessageOnly:
-                    subscription.callback(taken[0])
+        if e.subscribers_of is None:
+            for pointer in ready_subscriptions:
+                subscription = e.subscription_of[pointer]
+                taken = _take(subscription)
+                if taken is not None:
+                    if subscription._callback_type is Subscription.CallbackType.MessageOnly:
+                        subscription.callback(taken[0])
+                    else:
+                        subscription.callback(*taken)
+        else:  # shared readers: every callback of the messages taken, in the order of their subscriptions
+            calls = []
+            for pointer in ready_subscriptions:
+                taken = _take(e.subscription_of[pointer])
+                if taken is not None:
+                    calls += ((s, taken) for s in e.subscribers_of[pointer])
+            calls.sort(key=lambda call: call[0].sequence)
+            for subscriber, taken in calls:
+                if subscriber.with_info:
+                    subscriber.callback(*taken)
                 else:
-                    subscription.callback(*taken)
+                    subscriber.callback(taken[0])
         for pointer in ready_services:
             service = e.service_of[pointer]
             request, header = service.handle.service_take_request(service.srv_type.Request)

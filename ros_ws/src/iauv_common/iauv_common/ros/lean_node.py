@@ -10,6 +10,8 @@ executor stays cheap (iauv_common.ros.executor; `scripts/iauv bench executor` me
   say), naming the topic. A publisher's incompatibility is reported on the reader's side.
 - Reliable volatile publishers keep RELIABLE_PUBLISHER_DEPTH samples for readers that fall behind
   (iauv_common.ros.qos says why), whatever depth their profile gives.
+- In a process that shares readers (a container: iauv_common.ros.shared_subscriptions), a subscription
+  to a topic another of its nodes reads with the same type and QoS adds a callback to that reader.
 - `off_path(work)`: what nothing in the stack waits for (a state, a reference, /tf) is built and
   published once the process has nothing else ready (iauv_common.ros.executor's `defer`), so that in a
   container every node's command of a tick is out first.
@@ -23,8 +25,10 @@ from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallba
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_policy_name_from_kind
+from rclpy.subscription import Subscription
 from rclpy.type_description_service import START_TYPE_DESCRIPTION_SERVICE_PARAM
 
+from iauv_common.ros import shared_subscriptions
 from iauv_common.ros.executor import LeanExecutor
 from iauv_common.ros.qos import RELIABLE_PUBLISHER_DEPTH
 
@@ -46,16 +50,46 @@ class LeanNode(Node):
         else:
             work()
 
-    def create_subscription(self, *args: object, event_callbacks: object = None, **kwargs: object) -> object:
-        if event_callbacks is None:
-            topic = str(args[1] if len(args) > 1 else kwargs["topic"])
+    def create_subscription(
+        self,
+        msg_type: type,
+        topic: str,
+        callback: Callable[..., None],
+        qos_profile: QoSProfile | int,
+        *,
+        event_callbacks: SubscriptionEventCallbacks | None = None,
+        **options: object,
+    ) -> Subscription:
+        """rclpy's, with the one QoS event handler (module docstring); in a process that shares readers
+        (iauv_common.ros.shared_subscriptions), a subscription another node of it already reads alike
+        adds its callback to that reader."""
+        lean_events = event_callbacks is None
+        if lean_events:
 
             def incompatible(event: object) -> None:
                 policy = qos_policy_name_from_kind(event.last_policy_kind)
                 self.get_logger().warning(f"{topic}: a publisher offers an incompatible QoS ({policy})")
 
             event_callbacks = SubscriptionEventCallbacks(incompatible_qos=incompatible, use_default_callbacks=False)
-        return super().create_subscription(*args, event_callbacks=event_callbacks, **kwargs)
+        sharing = shared_subscriptions.active()
+        if sharing is None or not (lean_events and shared_subscriptions.shareable(callback, qos_profile, options)):
+            subscription = super().create_subscription(
+                msg_type, topic, callback, qos_profile, event_callbacks=event_callbacks, **options
+            )
+            if sharing is not None:
+                sharing.sequences[subscription] = sharing.next_sequence()
+            return subscription
+        subscriber = shared_subscriptions.Subscriber(sharing.next_sequence(), callback)
+        resolved = self.resolve_topic_name(topic)
+        reader = sharing.reader(self, resolved, msg_type, qos_profile)
+        if reader is None:
+            reader = shared_subscriptions.SharedReader(self, resolved, msg_type, qos_profile)
+            reader.subscription = super().create_subscription(
+                msg_type, topic, reader, qos_profile, event_callbacks=event_callbacks, **options
+            )
+            sharing.readers.append(reader)
+        reader.subscribers.append(subscriber)
+        return reader.subscription
 
     def create_publisher(self, *args: object, event_callbacks: object = None, **kwargs: object) -> object:
         if event_callbacks is None:
