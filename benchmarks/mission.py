@@ -81,7 +81,9 @@ def run_mission(out: Path, live: int | None) -> dict[str, float]:
         per_process[name] += seconds
     figures = {
         "sim time / wall time (whole run, start-up included)": outcome["sim_time"] / wall,
-        "sim time / wall time (the simulator's, stepping only)": outcome["timing"]["real_time_factor"],
+        # while stepping: the mission's first phase message to its last (the simulator's own figure on
+        # diagnostics is its last second's, which moves by 2x from one second to the next on a busy host)
+        "sim time / wall time (stepping, first tick to last)": outcome["timing"]["real_time_factor_over_run"],
         "CPU per tick, all processes [ms]": 1e3 * sum(per_process.values()) / ticks,
         "CPU after the run, the mission's metrics and figures [s]": sum(s for _, s in cpu.values())
         - sum(s for _, s in running.values()),
