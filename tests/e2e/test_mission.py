@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 
 from tests.support.missions import MissionRunner
 
@@ -76,6 +77,17 @@ def test_every_tick_is_answered_and_no_command_is_refused(mission: dict[str, Any
     assert timing["real_time_factor_over_run"] > 0  # finite: the run's sim time over its wall time
     assert mission["metrics"]["timing"] == timing
     assert not mission["metrics"]["warnings"]
+
+
+def test_the_bag_holds_every_tick_the_simulator_counted(mission: dict[str, Any]) -> None:
+    """The stack stops while the simulator flushes its last messages, and the recorder after both
+    (iauv_tools.launch.mission): the recorder misses none of the ticks the final diagnostics count."""
+    ticks = json.loads((mission["out"] / "mission.json").read_text())["timing"]["ticks"]
+    info = yaml.safe_load((mission["out"] / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in info["topics_with_message_count"]}
+    # one message a tick, and one more where the stop came between a tick's messages and its count
+    for topic in ("/clock", "/iauv/joint_states", "/iauv/ground_truth/odom"):
+        assert ticks <= counts[topic] <= ticks + 1, (topic, counts[topic], ticks)
 
 
 def test_the_bag_holds_tf_and_tf_static_that_any_reader_reads(mission: dict[str, Any]) -> None:

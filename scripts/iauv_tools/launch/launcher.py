@@ -3,9 +3,11 @@ one log per process, and a clean shutdown (SIGINT, then SIGTERM, then SIGKILL, t
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
@@ -24,6 +26,7 @@ class NodeProcess:
     expected_exit: bool = False
     exit_meanings: dict[int, str] = field(default_factory=dict)  # exit status -> what it says, for the user
     handle: IO[str] | None = field(default=None, repr=False)
+    interrupted_at: float | None = None  # [s, monotonic] when interrupt() sent SIGINT
 
     def start(self, env: dict[str, str]) -> None:
         self.log.parent.mkdir(parents=True, exist_ok=True)
@@ -38,26 +41,45 @@ class NodeProcess:
     def signal(self, sig: signal.Signals) -> None:
         """Send `sig` to the process's group (a fault injection, or a stop)."""
         if self.process is not None and self.process.poll() is None:
-            os.killpg(self.process.pid, sig)
+            with contextlib.suppress(ProcessLookupError):  # the group went since the poll
+                os.killpg(self.process.pid, sig)
 
-    def stop(self, timeout: float = 10.0) -> None:
-        """SIGINT (the nodes' KeyboardInterrupt path), then SIGTERM, then SIGKILL, to the whole group."""
-        if self.process is None:
+    def interrupt(self) -> None:
+        """SIGINT to the whole group, once (the nodes' KeyboardInterrupt path): the first step of stop(),
+        taken apart where a process must begin to stop before others are stopped."""
+        if self.process is None or self.interrupted_at is not None:
             return
         self.expected_exit = True
-        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
-            if self.process.poll() is not None:
-                break
+        self.interrupted_at = time.monotonic()
+        self.signal(signal.SIGINT)
+
+    def stop(self, timeout: float = 10.0) -> None:
+        """Until the process has exited: SIGINT (unless interrupt() sent it), `timeout` [s] after it
+        SIGTERM, then SIGKILL, to the whole group, 5 s apart."""
+        if self.process is None:
+            return
+        self.interrupt()
+        waits = ((None, self.interrupted_at + timeout - time.monotonic()), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0))
+        for sig, wait in waits:
+            if sig is not None:
+                self.signal(sig)
             try:
-                os.killpg(self.process.pid, sig)
-            except ProcessLookupError:
+                self.process.wait(max(0.0, wait))
                 break
-            try:
-                self.process.wait(wait)
             except subprocess.TimeoutExpired:
                 continue
         if self.handle is not None:
             self.handle.close()
+
+
+def stop_all(processes: list[NodeProcess]) -> None:
+    """Interrupt them all at once, then stop each (NodeProcess.stop): they stop side by side, each with
+    its own grace time. One that must stop before the others (the simulator before the stack it ticks)
+    is interrupted by the caller first, and the caller waits for what it must see of it."""
+    for process in processes:
+        process.interrupt()
+    for process in processes:
+        process.stop()
 
 
 def ros_arguments(parameter_files: list[Path], sim_time: bool = True) -> list[str]:
@@ -81,12 +103,6 @@ def container_process(name: str, nodes: list[str], parameter_files: list[Path], 
     """Several node classes (package.module:Class) in one process and one executor (iauv_common's container)."""
     command = [str(environment.INSTALL / "lib" / "iauv_common" / "container"), *nodes, *ros_arguments(parameter_files)]
     return NodeProcess(name, command, logs / f"{name}.log")
-
-
-def stop_all(processes: list[NodeProcess]) -> None:
-    """Stop in reverse start order, each with its signal's grace time."""
-    for process in reversed(processes):
-        process.stop()
 
 
 def first_unexpected_exit(processes: list[NodeProcess]) -> str | None:

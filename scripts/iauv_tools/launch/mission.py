@@ -53,6 +53,9 @@ RECORDER = "/iauv_tools/recorder"
 # Room kept for mission.json, metrics.json and the figures (under 1 MB in a mission) should the bag fill the disk.
 RESULTS_RESERVE_BYTES = 8 * 1024 * 1024
 DISK_FULL_FAILURE = "no room left for the bag (a full disk, a quota or a file size limit); it keeps what was flushed"
+# At the end [s]: how long the simulator's last diagnostics (published once it stopped stepping) are
+# waited for, before the stack is stopped and again after.
+FINAL_DIAGNOSTICS_WAIT = 1.0
 # The stack's nodes: (package, executable, class); the sequencer last.
 STACK = [
     ("iauv_perception", "navigation", "iauv_perception.navigation_node:Navigation"),
@@ -242,9 +245,11 @@ def run(arguments: Any, console: Console) -> int:
     if arguments.live is not None:
         live = [sys.executable, "-m", "iauv_tools.live", str(arguments.live), "--use-sim-time"]
         processes.append(NodeProcess("live", live, logs / "live.log"))
+    simulator = None
     if not arguments.external_sim:
         simulator_files = [files[n] for n in SIMULATOR_FILES]
-        processes.append(node_process("iauv_sim", "simulator", "simulator", simulator_files, logs, sim_time=False))
+        simulator = node_process("iauv_sim", "simulator", "simulator", simulator_files, logs, sim_time=False)
+        processes.append(simulator)
     say(f"output in {out} (ROS_DOMAIN_ID {os.environ['ROS_DOMAIN_ID']})")
     # No rclpy signal handlers: SIGINT and SIGTERM become KeyboardInterrupt here (main).
     rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)  # the monitor's sim time is the phases' stamps
@@ -290,9 +295,14 @@ def run(arguments: Any, console: Console) -> int:
         # Ignored from here on, interrupted or not (see iauv_common.ros.spinning.interrupt).
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if simulator is not None:  # it stops stepping first; the stack goes while it flushes its last messages
+            simulator.interrupt()
+            wait_until(
+                lambda: monitor.final_diagnostics or simulator.exit_code() is not None, [], FINAL_DIAGNOSTICS_WAIT
+            )
         stop_all([p for p in processes if p is not recorder])
-        if not arguments.external_sim:  # our simulator's last diagnostics, as it stopped: of every tick
-            wait_until(lambda: monitor.final_diagnostics, [], 1.0)
+        if simulator is not None:  # our simulator's last diagnostics, as it stopped: of every tick
+            wait_until(lambda: monitor.final_diagnostics, [], FINAL_DIAGNOSTICS_WAIT)
         stop_all([recorder])
         reserve.unlink(missing_ok=True)
         executor.shutdown()
