@@ -8,8 +8,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from iauv_common.geometry import (
+    homogeneous,
     kinematic_jacobian,
     matrix_to_quaternion,
+    position_and_quaternion,
     quaternion_to_matrix,
     roll_pitch_yaw,
     rotation_about,
@@ -25,6 +27,12 @@ def test_quaternions_and_matrices_round_trip() -> None:
     assert quaternion_to_matrix(np.array([0.0, 0.0, math.sin(0.2), math.cos(0.2)])) == pytest.approx(
         rotation_about("z", 0.4)
     )
+
+
+def test_a_homogeneous_transform_splits_back_into_its_translation_and_quaternion() -> None:
+    rotation, translation = pin.exp3(np.array([-0.4, 0.9, 0.2])), np.array([1.5, -0.25, 3.0])
+    position, quaternion = position_and_quaternion(homogeneous(rotation, translation))
+    assert position == pytest.approx(translation) and quaternion_to_matrix(quaternion) == pytest.approx(rotation)
 
 
 def test_roll_pitch_yaw_is_the_zyx_convention() -> None:

@@ -41,6 +41,11 @@ def homogeneous(rotation: Array, translation: Array | list[float]) -> Array:
     return transform
 
 
+def position_and_quaternion(transform: Array) -> tuple[Array, Array]:
+    """The translation [m] and the quaternion (x, y, z, w) of a 4x4 homogeneous transform."""
+    return transform[:3, 3], matrix_to_quaternion(transform[:3, :3])
+
+
 def rotation_about(axis: str, angle: float) -> Array:
     """Rotation of `angle` [rad] about the x, y or z axis."""
     return np.asarray(pin.utils.rotate(axis, angle), dtype=float)

@@ -23,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
 from iauv_common import contract
 from iauv_common.contract import ARM_JOINTS, CONTRACT_VERSION, FINGER_JOINTS, FINGERS
-from iauv_common.geometry import homogeneous, matrix_to_quaternion, rotation_about
+from iauv_common.geometry import homogeneous, position_and_quaternion, rotation_about
 from iauv_common.parameter_files import package_defaults
 from iauv_common.ros.conversions import (
     odometry,
@@ -212,7 +212,7 @@ class Simulator(LeanNode):
         refill_transform(vehicle, stamp, v.position, v.orientation)
         refill_transform(obj, stamp, o.position, o.orientation)
         for message, matrix in zip(joints, edge_transforms(self.moving_edges, placements), strict=True):
-            refill_transform(message, stamp, matrix[:3, 3], matrix_to_quaternion(matrix[:3, :3]))
+            refill_transform(message, stamp, *position_and_quaternion(matrix))
         return self.true_tf
 
     def reject(self, topic: str, fault: Fault, detail: str) -> None:

@@ -11,7 +11,7 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamp
 from nav_msgs.msg import Odometry
 from numpy.typing import NDArray
 
-from iauv_common.geometry import matrix_to_quaternion, placement, quaternion_to_matrix
+from iauv_common.geometry import matrix_to_quaternion, placement, position_and_quaternion, quaternion_to_matrix
 from iauv_msgs.msg import GraspPlan
 
 Array = NDArray[np.float64]
@@ -93,7 +93,7 @@ def set_transform(target: Transform, position: Array, orientation: Array) -> Non
 
 def transform_of_matrix(time_ns: int, parent: str, child: str, matrix: Array) -> TransformStamped:
     """transform_stamped from a 4x4 homogeneous transform."""
-    return transform_stamped(time_ns, parent, child, matrix[:3, 3], matrix_to_quaternion(matrix[:3, :3]))
+    return transform_stamped(time_ns, parent, child, *position_and_quaternion(matrix))
 
 
 def vector3(values: Array) -> Vector3:
