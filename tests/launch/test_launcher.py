@@ -14,16 +14,20 @@ from iauv_tools.launch.launcher import NodeProcess, stop_all
 pytestmark = pytest.mark.process
 
 # A child that notes each signal it gets (with the time) in its log and exits `linger` seconds after the
-# first SIGINT; one started with "ignore" notes SIGINT and stays, to exit only on SIGTERM.
+# first SIGINT, or, given another child's log, once that one has noted its SIGINT; one started with
+# "ignore" notes SIGINT and stays, to exit only on SIGTERM.
 CHILD = """
-import signal, sys, time
+import pathlib, signal, sys, time
 linger, ignore = float(sys.argv[1]), sys.argv[2] == "ignore"
+other = pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else None
 def note(name):
     print(name, time.monotonic(), flush=True)
 def on_int(*_):
     note("INT")
     if not ignore:
         time.sleep(linger)
+        while other is not None and "INT" not in other.read_text():
+            time.sleep(0.01)
         note("EXIT")
         sys.exit(0)
 def on_term(*_):
@@ -37,10 +41,15 @@ while True:
 """
 
 
-def started(tmp_path: Path, name: str, linger: float, ignore: bool = False) -> NodeProcess:
-    process = NodeProcess(
-        name, [sys.executable, "-c", CHILD, str(linger), "ignore" if ignore else "exit"], tmp_path / f"{name}.log"
-    )
+def started(
+    tmp_path: Path, name: str, linger: float, ignore: bool = False, until_interrupted: NodeProcess | None = None
+) -> NodeProcess:
+    """A CHILD, up and waiting for its signals; with `until_interrupted` it exits on SIGINT only once that
+    one has been interrupted too."""
+    command = [sys.executable, "-c", CHILD, str(linger), "ignore" if ignore else "exit"]
+    if until_interrupted is not None:
+        command.append(str(until_interrupted.log))
+    process = NodeProcess(name, command, tmp_path / f"{name}.log")
     process.start({})
     deadline = time.monotonic() + 60.0
     while "READY" not in process.log.read_text():
@@ -73,11 +82,14 @@ def test_a_process_that_ignores_sigint_gets_sigterm_after_its_grace_time(tmp_pat
 
 
 def test_stop_all_interrupts_every_process_before_it_waits_for_one(tmp_path: Path) -> None:
-    first, second = started(tmp_path, "first", linger=2.0), started(tmp_path, "second", linger=2.0)
+    """The first exits on SIGINT only once the second has had its SIGINT: stopped one after the other,
+    it would wait its whole grace time and get SIGTERM instead."""
+    second = started(tmp_path, "second", linger=0.0)
+    first = started(tmp_path, "first", linger=0.0, until_interrupted=second)
     stop_all([first, second])
     assert first.exit_code() == 0 and second.exit_code() == 0
-    first_events, second_events = dict(noted(first)), dict(noted(second))
-    assert second_events["INT"] < first_events["EXIT"]  # side by side, not one after the other
+    assert [name for name, _ in noted(first)] == ["READY", "INT", "EXIT"]  # no SIGTERM: side by side
+    assert [name for name, _ in noted(second)] == ["READY", "INT", "EXIT"]
 
 
 def test_a_process_never_started_or_already_gone_stops_quietly(tmp_path: Path) -> None:
