@@ -14,6 +14,13 @@
   a mission's first tick came 4.3-4.9 s after its start, 1.6 s with 5 s of initial announcements
   (docs/architecture.md, "Start-up"). The announcement every second after that bounds the wait of a
   process that joins later (a live view, a test's probe) to a second.
+  Writers: a reliable writer learns that its readers have a sample only from the acknowledgement they
+  send in answer to its heartbeat, and Fast DDS's writers send one every 3 s once no sample is waiting
+  to go (a heartbeat rides on a sample only when the history is full). So a process's flush at
+  shutdown (iauv_common.ros.spinning.flush_publishers) waited for the next heartbeat, up to its 2 s
+  FLUSH_TIMEOUT: the stop of the simulator and the stack took 1.20-1.52 s, 0.43-0.53 s with a
+  heartbeat every 100 ms (docs/architecture.md, "The end of a run"). The same period bounds how long
+  a reliable reader that missed a sample waits for it to be sent again.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
@@ -49,4 +56,9 @@
       <useBuiltinTransports>false</useBuiltinTransports>
     </rtps>
   </participant>
+  <data_writer profile_name="iauv_writer" is_default_profile="true">
+    <times>
+      <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+    </times>
+  </data_writer>
 </profiles>

@@ -1,14 +1,16 @@
 """Every process scripts/iauv starts uses the Fast DDS profile config/fastdds.xml (shared memory with big
 segments, UDP on loopback only, discovery announcements that let processes started seconds apart find
-each other at once), and Fast DDS accepts it: a profile it cannot parse is only logged (on standard output),
-and the process goes on with Fast DDS's defaults."""
+each other at once, writers that send heartbeats often), and Fast DDS accepts it: a profile it cannot
+parse is only logged (on standard output), and the process goes on with Fast DDS's defaults."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
+from xml.etree import ElementTree
 
 import pytest
+from iauv_common.ros.spinning import FLUSH_TIMEOUT
 
 from iauv_tools.environment import REPO, runtime_env
 
@@ -31,3 +33,17 @@ def test_fast_dds_parses_the_profile_without_an_error(monkeypatch: pytest.Monkey
     output = result.stdout + result.stderr
     assert result.returncode == 0, output
     assert "XMLPARSER" not in output, output
+
+
+def test_writers_send_a_heartbeat_often_enough_for_a_flush_to_end_well_within_its_timeout() -> None:
+    """A reliable writer knows its readers have a sample only from their answers to its heartbeats; with
+    Fast DDS's default period (3 s) a flush at shutdown (iauv_common.ros.spinning.flush_publishers) waited
+    for the next one, up to FLUSH_TIMEOUT. The default writer profile must set the period, well below it."""
+    namespace = {"p": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
+    root = ElementTree.parse(PROFILE).getroot()
+    writers = [w for w in root.findall("p:data_writer", namespace) if w.get("is_default_profile") == "true"]
+    assert len(writers) == 1
+    period = writers[0].find("p:times/p:heartbeatPeriod", namespace)
+    assert period is not None
+    seconds = int(period.findtext("p:sec", "0", namespace)) + int(period.findtext("p:nanosec", "0", namespace)) * 1e-9
+    assert 0.0 < seconds <= FLUSH_TIMEOUT / 10
