@@ -21,6 +21,13 @@
   FLUSH_TIMEOUT: the stop of the simulator and the stack took 1.20-1.52 s, 0.43-0.53 s with a
   heartbeat every 100 ms (docs/architecture.md, "The end of a run"). The same period bounds how long
   a reliable reader that missed a sample waits for it to be sent again.
+  Every sample a reliable writer sends to a reader in another process starts that reader's NACK
+  suppression timer, and with Fast DDS's default duration (0) each start wakes the participant's
+  event thread (dds.ev), which runs it at once: about 30 wakes a tick in the simulator and as many in
+  the container. For 50 ms a reader's NACK of a sample just sent is ignored (it asks again at the next
+  heartbeat, 100 ms at most), and one timer start serves the samples of 5 ticks: the simulator's and
+  the container's context switches fell by a third and a half, the lockstep ratio while stepping rose
+  from 0.83 to 0.92 (3 alternated pairs, docs/architecture.md, "Fast DDS's writers").
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
@@ -59,6 +66,7 @@
   <data_writer profile_name="iauv_writer" is_default_profile="true">
     <times>
       <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      <nackSupressionDuration><sec>0</sec><nanosec>50000000</nanosec></nackSupressionDuration>
     </times>
   </data_writer>
 </profiles>

@@ -35,15 +35,31 @@ def test_fast_dds_parses_the_profile_without_an_error(monkeypatch: pytest.Monkey
     assert "XMLPARSER" not in output, output
 
 
+NAMESPACE = {"p": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
+
+
+def writer_time(name: str) -> float:
+    """A duration [s] of the default writer profile's times."""
+    writers = [
+        w
+        for w in ElementTree.parse(PROFILE).getroot().findall("p:data_writer", NAMESPACE)
+        if w.get("is_default_profile") == "true"
+    ]
+    assert len(writers) == 1
+    duration = writers[0].find(f"p:times/p:{name}", NAMESPACE)
+    assert duration is not None, name
+    return int(duration.findtext("p:sec", "0", NAMESPACE)) + int(duration.findtext("p:nanosec", "0", NAMESPACE)) * 1e-9
+
+
 def test_writers_send_a_heartbeat_often_enough_for_a_flush_to_end_well_within_its_timeout() -> None:
     """A reliable writer knows its readers have a sample only from their answers to its heartbeats; with
     Fast DDS's default period (3 s) a flush at shutdown (iauv_common.ros.spinning.flush_publishers) waited
     for the next one, up to FLUSH_TIMEOUT. The default writer profile must set the period, well below it."""
-    namespace = {"p": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
-    root = ElementTree.parse(PROFILE).getroot()
-    writers = [w for w in root.findall("p:data_writer", namespace) if w.get("is_default_profile") == "true"]
-    assert len(writers) == 1
-    period = writers[0].find("p:times/p:heartbeatPeriod", namespace)
-    assert period is not None
-    seconds = int(period.findtext("p:sec", "0", namespace)) + int(period.findtext("p:nanosec", "0", namespace)) * 1e-9
-    assert 0.0 < seconds <= FLUSH_TIMEOUT / 10
+    assert 0.0 < writer_time("heartbeatPeriod") <= FLUSH_TIMEOUT / 10
+
+
+def test_a_nack_at_the_next_heartbeat_is_answered() -> None:
+    """The NACK suppression that saves the event thread a wake per sample and reader ignores a reader's
+    NACK of a sample sent within it; shorter than the heartbeat period, the reader's NACK at the next
+    heartbeat is answered, so a missed sample is sent again within two periods."""
+    assert 0.0 < writer_time("nackSupressionDuration") < writer_time("heartbeatPeriod")
