@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from iauv_perception.marker_detection import detect_markers
-from iauv_sim.sensors.camera import CameraRenderer, intrinsics
+from iauv_sim.sensors.camera import CameraRenderer, Scene, intrinsics
 from tests.support.camera_views import look_at, scene
 from tests.support.configuration import object_model, simulator
 
@@ -75,6 +75,43 @@ def test_pixel_noise_has_the_configured_sigma(setup) -> None:
     ).astype(float)
     interior = difference[20:-20, 20:-20]  # away from clipping at 0 and 255 there is none in this scene
     assert interior.std() == pytest.approx(4.0, rel=0.05)
+
+
+def test_pixel_noise_saturates_at_black_and_white(setup) -> None:
+    """Noise pushes a grey level past 0 or 255 to 0 or 255 (saturation), never round to the other end."""
+    obj, config, _ = setup
+    noisy = CameraRenderer(config.model_copy(update={"pixel_noise_sigma": 300.0}), obj.markers)
+    image = noisy.render(
+        scene(obj, look_at(np.array([0.0, 0.0, 0.4]), np.zeros(3)), np.eye(4)), np.random.default_rng(5)
+    )
+    saturated = np.mean((image == 0) | (image == 255))
+    # grey levels of 60-200 and sigma 300: over half the values leave [0, 255]; wrapped, 2 in 256 would be 0 or 255
+    assert saturated > 0.5
+    assert 0.2 < np.mean(image == 0) < 0.8 and 0.2 < np.mean(image == 255) < 0.8
+
+
+def test_the_floor_is_a_checkerboard_of_ten_centimetre_squares(setup) -> None:
+    """Looking straight down, the centre of each 10 cm square of the floor has one of the two shades of sand,
+    alternating from square to square; looking straight up there is only water, brightest at the centre."""
+    obj, config, renderer = setup
+    floor_z = -0.03
+    down = look_at(np.array([0.02, 0.03, floor_z + 0.8]), np.array([0.02, 0.03, floor_z]))
+    image = renderer.background(Scene(down, floor_z, np.eye(4), obj.radius, 0.5 * obj.length, [], 0.005, 0.0075))
+    k = intrinsics(config)
+    sand = np.array([186.0, 168.0, 120.0])
+    for i in range(-1, 2):
+        for j in range(-1, 2):
+            centre = np.array([0.05 + 0.1 * i, 0.05 + 0.1 * j, floor_z])
+            camera = down[:3, :3].T @ (centre - down[:3, 3])
+            u, v = (k @ (camera / camera[2]))[:2]
+            shade = 0.8 + 0.12 * ((i + j) % 2)
+            assert np.abs(image[round(v), round(u)].astype(float) - shade * sand).max() <= 1.0, (i, j)
+    up = look_at(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 1.5]))
+    sky = renderer.background(Scene(up, floor_z, np.eye(4), obj.radius, 0.5 * obj.length, [], 0.005, 0.0075))
+    water = np.array(config.water_colour, dtype=float)
+    centre = sky[config.height // 2, config.width // 2].astype(float)
+    assert np.abs(centre - water).max() <= 1.0  # straight up: the water's own colour (elevation 1)
+    assert (sky[0, 0].astype(float) < centre).all()  # a corner looks less steeply up: darker
 
 
 def test_attenuation_fades_distant_colours_towards_the_water(setup) -> None:

@@ -109,28 +109,27 @@ class CameraRenderer:
 
     # -- layers ----------------------------------------------------------------------------------
     def background(self, scene: Scene) -> NDArray[np.uint8]:
+        """Water and sea floor at 1/BACKGROUND_SCALE resolution, upscaled. Each direction's components
+        are contiguous rows and the floor's hits an index, so that each step is one pass over the rays."""
         rotation, origin = scene.camera_pose[:3, :3], scene.camera_pose[:3, 3]
-        directions = self.rays @ rotation.T
-        dz = directions[:, 2]
+        dx, dy, dz = np.ascontiguousarray((self.rays @ rotation.T).T)
         water = np.asarray(self.config.water_colour, dtype=float)
         # Water: brighter towards the surface.
-        norm = np.linalg.norm(directions, axis=1)
-        elevation = dz / norm
-        colour = np.outer(0.55 + 0.45 * np.clip(elevation, -1.0, 1.0), water)
+        norm = np.sqrt(dx * dx + dy * dy + dz * dz)
+        colour = np.outer(0.55 + 0.45 * np.clip(dz / norm, -1.0, 1.0), water)
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (scene.floor_z - origin[2]) / dz
-        hits = (dz < -1e-9) & (t > 0.0)
-        if np.any(hits):
-            points = origin + directions[hits] * t[hits, None]
-            checker = (np.floor(points[:, 0] / 0.1) + np.floor(points[:, 1] / 0.1)) % 2
-            shade = 0.8 + 0.12 * checker
-            sand = np.outer(shade, [186.0, 168.0, 120.0])
+        hits = np.flatnonzero((dz < -1e-9) & (t > 0.0))
+        if len(hits):
+            t_hit = t[hits]
+            x, y = origin[0] + dx[hits] * t_hit, origin[1] + dy[hits] * t_hit
+            checker = (np.floor(x / 0.1) + np.floor(y / 0.1)) % 2
+            sand = np.outer(0.8 + 0.12 * checker, [186.0, 168.0, 120.0])
             if self.config.attenuation:
-                distance = t[hits] * norm[hits]
-                transmission = np.exp(-np.outer(distance, self.config.attenuation_coefficients))
+                transmission = np.exp(-np.outer(t_hit * norm[hits], self.config.attenuation_coefficients))
                 sand = sand * transmission + water * (1.0 - transmission)
             colour[hits] = sand
-        small = np.clip(colour, 0, 255).astype(np.uint8).reshape(*self.small_shape, 3)
+        small = np.clip(colour, 0, 255, out=colour).astype(np.uint8).reshape(*self.small_shape, 3)
         return cv2.resize(small, (self.config.width, self.config.height), interpolation=cv2.INTER_LINEAR)
 
     def draw_object(self, image: NDArray[np.uint8], scene: Scene) -> None:
@@ -240,5 +239,5 @@ class CameraRenderer:
             cv2.setRNGSeed(int(rng.integers(0, 2**31 - 1)))
             noise = np.empty(image.shape, dtype=np.int16)
             cv2.randn(noise.reshape(image.shape[0], -1), 0.0, self.config.pixel_noise_sigma)  # one channel: every value
-            image = np.clip(image.astype(np.int16) + noise, 0, 255).astype(np.uint8)
+            image = cv2.add(image, noise, dtype=cv2.CV_8U)  # saturated: clip(image + noise, 0, 255), in one pass
         return image
