@@ -1,7 +1,8 @@
 """Every process scripts/iauv starts uses the Fast DDS profile config/fastdds.xml (shared memory with big
 segments, UDP on loopback only, discovery announcements that let processes started seconds apart find
-each other at once, writers that send heartbeats often), and Fast DDS accepts it: a profile it cannot
-parse is only logged (on standard output), and the process goes on with Fast DDS's defaults."""
+each other at once, writers that send heartbeats often and suppress NACKs briefly), and Fast DDS accepts
+it: a profile it cannot parse is only logged (on standard output), and the process goes on with Fast
+DDS's defaults."""
 
 from __future__ import annotations
 
