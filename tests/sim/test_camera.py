@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from iauv_perception.marker_detection import detect_markers
-from iauv_sim.sensors.camera import CameraRenderer, Scene, intrinsics
+from iauv_sim.sensors.camera import CameraRenderer, intrinsics
 from tests.support.camera_views import look_at, scene
 from tests.support.configuration import object_model, simulator
 
@@ -94,9 +94,9 @@ def test_the_floor_is_a_checkerboard_of_ten_centimetre_squares(setup) -> None:
     """Looking straight down, the centre of each 10 cm square of the floor has one of the two shades of sand,
     alternating from square to square; looking straight up there is only water, brightest at the centre."""
     obj, config, renderer = setup
-    floor_z = -0.03
+    floor_z = scene(obj, np.eye(4), np.eye(4)).floor_z
     down = look_at(np.array([0.02, 0.03, floor_z + 0.8]), np.array([0.02, 0.03, floor_z]))
-    image = renderer.background(Scene(down, floor_z, np.eye(4), obj.radius, 0.5 * obj.length, [], 0.005, 0.0075))
+    image = renderer.background(scene(obj, down, np.eye(4)))
     k = intrinsics(config)
     sand = np.array([186.0, 168.0, 120.0])
     for i in range(-1, 2):
@@ -107,7 +107,7 @@ def test_the_floor_is_a_checkerboard_of_ten_centimetre_squares(setup) -> None:
             shade = 0.8 + 0.12 * ((i + j) % 2)
             assert np.abs(image[round(v), round(u)].astype(float) - shade * sand).max() <= 1.0, (i, j)
     up = look_at(np.array([0.0, 0.0, 0.5]), np.array([0.0, 0.0, 1.5]))
-    sky = renderer.background(Scene(up, floor_z, np.eye(4), obj.radius, 0.5 * obj.length, [], 0.005, 0.0075))
+    sky = renderer.background(scene(obj, up, np.eye(4)))
     water = np.array(config.water_colour, dtype=float)
     centre = sky[config.height // 2, config.width // 2].astype(float)
     assert np.abs(centre - water).max() <= 1.0  # straight up: the water's own colour (elevation 1)
