@@ -55,13 +55,14 @@ def kill_leftovers(out: Path) -> None:
             os.kill(pid, signal.SIGKILL)
 
 
-def read_until_progress_in(phase: str, mission: subprocess.Popen, seen: list[str]) -> bool:
-    """Read the mission's console (into `seen`) until a progress line (iauv_tools.launch.mission.follow,
-    every 2 s of wall time) says `phase`; False if it ends first. The summary at the end names every
-    phase too, and does not count."""
+def read_until_transition_to(phase: str, mission: subprocess.Popen, seen: list[str]) -> bool:
+    """Read the mission's console (into `seen`) until the line of a transition to `phase`
+    (iauv_tools.launch.mission.transition_line, said as the transition comes, however fast the host);
+    False if it ends first. The progress line (every 2 s of wall time) may never fall in a short phase,
+    and the summary at the end names every phase too: neither counts."""
     for line in mission.stderr:
         seen.append(line)
-        if f" s  {phase} " in line and "RTF" in line:
+        if line.startswith(f"[mission] phase {phase} at "):
             return True
     return False
 
@@ -78,9 +79,9 @@ def start_mission(out: Path, *extra: str) -> subprocess.Popen:
 def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) -> None:
     out = tmp_path / "out"
     mission = start_mission(out)
+    seen: list[str] = []
     try:
-        assert wait_for(lambda: (out / "logs" / "simulator.log").exists(), 120), "the stack did not start"
-        time.sleep(8.0)
+        assert read_until_transition_to("TRACKING", mission, seen), "".join(seen)[-3000:]  # mid-mission
         mission.send_signal(signal.SIGINT)
         _, errors = mission.communicate(timeout=120)
         left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
@@ -95,12 +96,14 @@ def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) ->
 
 def test_a_node_that_dies_ends_the_mission_in_a_safe_abort_with_the_reason(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    mission = start_mission(out, "--quiet", "--processes", "separate")
+    mission = start_mission(out, "--processes", "separate")
     navigation = ("iauv_perception/navigation ", str(out))
+    seen: list[str] = []
     try:
-        assert wait_for(lambda: processes_naming(*navigation) and (out / "logs" / "simulator.log").exists(), 120)
-        time.sleep(8.0)
-        for pid in processes_naming(*navigation):
+        assert read_until_transition_to("TRACKING", mission, seen), "".join(seen)[-3000:]  # mid-mission
+        pids = processes_naming(*navigation)
+        assert pids, "no navigation process"
+        for pid in pids:
             os.kill(pid, signal.SIGKILL)
         _, errors = mission.communicate(timeout=120)
         left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
@@ -195,12 +198,14 @@ def test_an_external_simulator_that_restarts_mid_run_is_followed_and_the_mission
     mission = start_mission(out, "--external-sim", "--sensors", "ideal")  # the stack composed in one process
     seen: list[str] = []
     try:
-        assert read_until_progress_in("TRACKING", mission, seen), "".join(seen)[-3000:]
+        assert read_until_transition_to("TRACKING", mission, seen), "".join(seen)[-3000:]
         assert mission.poll() is None, "".join(seen)[-3000:]
         stack = processes_naming("iauv_common/container", str(out))
         stop(simulator)
         simulator = start_external_simulator(tmp_path)
-        assert read_until_progress_in("POSITIONING", mission, seen), "".join(seen)[-3000:]  # well into the new session
+        assert read_until_transition_to("RESTART", mission, seen), "".join(seen)[-3000:]
+        # well into the new session
+        assert read_until_transition_to("POSITIONING", mission, seen), "".join(seen)[-3000:]
         after = processes_naming("iauv_common/container", str(out))
         _, rest = mission.communicate(timeout=900)
     finally:

@@ -5,9 +5,9 @@ one process by default) and, unless --external-sim, the simulator, all in a ROS 
 when the user set none. The start-up handshake (docs/interfaces.md, "Start-up") decides the first
 tick: the simulator waits until the sequencer says every participant, the recorder and this process's
 monitor (iauv_tools.launch.monitor) included, is ready.
-It follows the task through its phases with a progress line, aborts safely when a process dies, and
-shuts everything down; the bag, mission.json, metrics.json and the figures go into the output
-directory.
+It follows the task through its phases with a line at each transition and a progress line, aborts
+safely when a process dies, and shuts everything down; the bag, mission.json, metrics.json and the
+figures go into the output directory.
 """
 
 from __future__ import annotations
@@ -148,6 +148,11 @@ def wait_until(condition: Callable[[], bool], processes: list[NodeProcess], time
         time.sleep(0.01)
 
 
+def transition_line(step: dict[str, Any]) -> str:
+    """The console's line for one of the monitor's transitions (iauv_tools.launch.monitor, `history`)."""
+    return f"phase {step['phase']} at {step['time']:.2f} s: {step['reason']}"
+
+
 def follow(
     monitor: MissionMonitor,
     processes: list[NodeProcess],
@@ -156,14 +161,21 @@ def follow(
     started: float,
 ) -> str | None:
     """Until the mission ends (and post_completion_time after), a process dies, or a timeout; returns
-    the failure, if there was one."""
+    the failure, if there was one. Says each transition as the monitor learns of it (within 0.1 s of wall
+    time, however fast the mission runs) and a progress line every progress_period."""
     m = config.mission
     last_print, last_sim = time.monotonic(), 0.0
     failure: str | None = None
     failed_at: float | None = None
+    shown = 0
     while True:
         time.sleep(0.05)
         now = time.monotonic()
+        with monitor.lock:
+            transitions = monitor.history[shown:]
+        for step in transitions:
+            say(transition_line(step))
+        shown += len(transitions)
         died = first_unexpected_exit(processes)
         if died and failure is None:
             failure, failed_at = died, now
