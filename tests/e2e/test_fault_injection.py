@@ -59,13 +59,15 @@ def foreign_thrust(seconds: float) -> int:
 
 def test_stopped_node_foreign_publisher_and_killed_controller_end_in_a_safe_abort(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    mission = start_mission(out, "--quiet", "--processes", "separate", "--seed", "2")
+    # At 0.1 m/s the mission lasts some 30 s of sim time; the faults take about 10 s of wall time, which
+    # a host stepping up to 3x faster than real time (1.7x was seen in CI) still fits into.
+    mission = start_mission(out, "--quiet", "--processes", "separate", "--seed", "2", "--speed", "0.1")
     pose = ("iauv_perception/pose_estimation ", str(out))
     vehicle = ("iauv_control/vehicle_controller ", str(out))
     try:
         log = out / "logs" / "simulator.log"
         assert wait_for(lambda: log.exists() and "first tick: stepping" in log.read_text(), 180)
-        time.sleep(4.0)  # some 2 s of sim time: navigating
+        time.sleep(4.0)  # navigating, or tracking on a fast host
         for pid in processes_naming(*pose):
             os.kill(pid, signal.SIGSTOP)
         time.sleep(2.0)
