@@ -9,6 +9,8 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -305,8 +307,25 @@ def test_a_silent_controller_is_no_longer_waited_for_and_its_actuators_go_to_the
         assert time.monotonic() - start > 1.0
 
 
+def stop_stub(stub: subprocess.Popen, log: Path) -> None:
+    """SIGINT, and SIGKILL if the stub has not exited 30 s later: once in a fresh-clone suite, on a loaded
+    machine, it had not (rclpy.spin with rclpy's signal handlers), and the test of the simulator failed
+    for it. Its threads' stacks (tests.support.stub_controller, SIGUSR1) then go into a warning."""
+    stub.send_signal(signal.SIGINT)
+    try:
+        stub.wait(30)
+    except subprocess.TimeoutExpired:
+        stub.send_signal(signal.SIGUSR1)
+        time.sleep(2.0)
+        stub.kill()
+        stub.wait(30)
+        warnings.warn(f"the stub controller did not stop within 30 s of SIGINT:\n{log.read_text()}", stacklevel=2)
+
+
 @pytest.mark.parametrize("liveliness", [True, False], ids=["alive-by-liveliness", "no-lease"])
-def test_a_stalled_controller_alive_by_liveliness_is_awaited_and_its_tick_answered(liveliness: bool) -> None:
+def test_a_stalled_controller_alive_by_liveliness_is_awaited_and_its_tick_answered(
+    liveliness: bool, tmp_path: Path
+) -> None:
     """A controller in a process of its own stalls 0.5 s on one tick (10x lockstep_timeout), as a loaded
     machine stalled the stack: when its writers offer a liveliness lease (the stack's do) the simulator
     knows it is alive and awaits it, and the tick is answered; a writer it cannot tell alive is given
@@ -316,15 +335,16 @@ def test_a_stalled_controller_alive_by_liveliness_is_awaited_and_its_tick_answer
     command += ["--stall-for", "0.5", *(["--liveliness"] if liveliness else []), "--ros-args", "-r", "__ns:=/iauv"]
     with harness() as h:
         simulator = h.simulator(lockstep_timeout=0.05, lockstep_live_timeout=30.0)
-        stub = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        log = tmp_path / "stub.log"
+        with open(log, "w") as output:
+            stub = subprocess.Popen(command, stdout=output, stderr=subprocess.STDOUT)
         try:
             assert wait_for(lambda: simulator.count_publishers("/iauv/gripper/command") > 0, 60.0)
             if liveliness:
                 assert wait_for(lambda: len(simulator.gate.timing()["live"]) == 3, 30.0), simulator.gate.timing()
             run_simulator(simulator, 0.5)
         finally:
-            stub.send_signal(signal.SIGINT)
-            stub.wait(30)
+            stop_stub(stub, log)
         unanswered = simulator.gate.timing()["unanswered_ticks"]
         assert (unanswered == 0) if liveliness else (unanswered >= 1), unanswered
 

@@ -6,12 +6,14 @@ three-line stub of a third party does) and v2 with `stamped` (thrusters/command_
 `liveliness` its publishers offer the stack's liveliness lease (iauv_common.ros.qos.COMMAND). Run it as a
 script (`python -m tests.support.stub_controller [--arm-effort E] [--stamped]`) or use StubController
 in process. `before_answer` (a callable) runs before each tick's answer: tests use it to send bad
-commands first.
+commands first. As a script, SIGUSR1 prints every thread's Python stack on stderr (a stop that hangs).
 """
 
 from __future__ import annotations
 
 import argparse
+import faulthandler
+import signal
 import sys
 import time
 from collections.abc import Callable
@@ -90,6 +92,7 @@ def main(argv: list[str]) -> None:
     parser.add_argument("--stall-at", type=int, help="before answering this tick (counted from 0) ...")
     parser.add_argument("--stall-for", type=float, default=0.0, help="... sleep this long [s, wall]")
     arguments, ros_args = parser.parse_known_args(argv)
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     rclpy.init(args=ros_args)
     node = StubController(arm_effort=arguments.arm_effort, stamped=arguments.stamped, liveliness=arguments.liveliness)
     if arguments.stall_at is not None:
