@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
 import signal
 import socket
@@ -26,6 +27,7 @@ from rosbags.highlevel import AnyReader
 from std_msgs.msg import String
 
 from iauv_tools.environment import REPO
+from tests.e2e.test_mission_lifecycle import thread_policies
 from tests.support.missions import IAUV
 
 pytestmark = [pytest.mark.process, pytest.mark.e2e]
@@ -175,7 +177,8 @@ def test_a_late_client_gets_the_latched_description_and_an_unwatched_topic_costs
     connecting seconds later still receives the description (the bridge subscribes afresh), and the
     stream, which no client watches, is never subscribed to, so nothing of it is forwarded. The stream
     goes on until the client has the description (the bridge finds new topics twice a second, and a
-    loaded machine once took longer than the 2.5 s a client used to listen for: nothing arrived)."""
+    loaded machine once took longer than the 2.5 s a client used to listen for: nothing arrived). The
+    server runs at SCHED_BATCH, every thread of it."""
     context = Context()
     rclpy.init(context=context)
     node = Node("graph", context=context)
@@ -214,6 +217,7 @@ def test_a_late_client_gets_the_latched_description_and_an_unwatched_topic_costs
         viewer.wait(timeout=30)
         reader.join(timeout=30)
         seen = "".join(lines)
+        policies = thread_policies(live.pid)
     finally:
         live.send_signal(signal.SIGINT)
         log, _ = live.communicate(timeout=30)
@@ -224,3 +228,4 @@ def test_a_late_client_gets_the_latched_description_and_an_unwatched_topic_costs
     assert sent > 500
     forwarded = int(log.split("[live] forwarded ")[1].split()[0])
     assert 1 <= forwarded <= 2, log  # the description (once more if the client's subscription was renewed)
+    assert policies == {os.SCHED_BATCH}, policies  # every thread of the server (iauv_tools.scheduling)

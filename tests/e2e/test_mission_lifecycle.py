@@ -39,6 +39,15 @@ def processes_naming(text: str, *more: str) -> list[int]:
     return found
 
 
+def thread_policies(pid: int) -> set[int]:
+    """The scheduling policies of the process's threads (os.SCHED_*)."""
+    policies = set()
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        with contextlib.suppress(ProcessLookupError):  # a thread that ended since the listing
+            policies.add(os.sched_getscheduler(int(task.name)))
+    return policies
+
+
 def wait_for(condition: object, timeout: float) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -77,11 +86,17 @@ def start_mission(out: Path, *extra: str) -> subprocess.Popen:
 
 
 def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) -> None:
+    """Also: the recorder and the orchestrator run at SCHED_BATCH, the simulator and the stack at the
+    normal policy, every thread of each (iauv_tools.scheduling)."""
     out = tmp_path / "out"
     mission = start_mission(out)
     seen: list[str] = []
     try:
         assert read_until_transition_to("TRACKING", mission, seen), "".join(seen)[-3000:]  # mid-mission
+        (recorder,) = processes_naming("iauv_tools.bags.recorder", str(out))
+        (simulator,) = processes_naming("iauv_sim/simulator", str(out))
+        (stack,) = processes_naming("iauv_common/container", str(out))
+        policies = {pid: thread_policies(pid) for pid in (mission.pid, recorder, simulator, stack)}
         mission.send_signal(signal.SIGINT)
         _, errors = mission.communicate(timeout=120)
         left = [] if wait_for(lambda: not processes_naming(str(out)), 30) else processes_naming(str(out))
@@ -89,6 +104,8 @@ def test_ctrl_c_stops_every_process_and_leaves_a_readable_bag(tmp_path: Path) ->
         kill_leftovers(out)
     assert "interrupted: shutting down" in errors
     assert mission.returncode != 0
+    assert policies[mission.pid] == policies[recorder] == {os.SCHED_BATCH}, policies
+    assert policies[simulator] == policies[stack] == {os.SCHED_OTHER}, policies
     assert not left, f"left behind: {left}"
     info = subprocess.run([IAUV, "bag", "info", str(out / "bag")], capture_output=True, text=True, timeout=60)
     assert info.returncode == 0 and "from the file footer" in info.stdout, info.stdout + info.stderr

@@ -9,7 +9,8 @@ ROS clock (the sim time of /clock with --use-sim-time). The messages never reach
 lays them out in MCAP chunks; this node writes the finished chunks (every WRITE_PERIOD_S or
 --chunk-seconds, the shorter), and at least every --chunk-seconds cuts the chunk in progress, writes
 it and rewrites metadata.yaml. SIGINT and SIGTERM close the bag properly; a full disk (or a quota, or
-a file size limit) ends the recording with exit status 3.
+a file size limit) ends the recording with exit status 3. It runs at SCHED_BATCH (iauv_tools.scheduling),
+so that the messages it is woken for do not preempt the nodes that publish them.
 
 With --ready-namespace NS it takes part in the stack's start-up handshake (docs/interfaces.md,
 "Start-up"): it publishes on NS/stack/node_ready that it is ready once it is subscribed, and matched, to
@@ -44,6 +45,7 @@ from iauv_msgs.msg import Readiness, SimulatorInfo
 from iauv_tools.bags.mcap_file import BuiltChunk
 from iauv_tools.bags.writer import BagWriter, NoRoomError, QosDict
 from iauv_tools.cli import build_parser
+from iauv_tools.scheduling import run_as_batch
 
 SKIP = set(contract.ROS_HOUSEKEEPING)  # as ros2 bag record leaves them out
 DISK_FULL = 3  # exit status
@@ -291,6 +293,7 @@ def main(argv: list[str]) -> int:
     if output.exists():
         print(f"scripts/iauv record: {output} exists already; not overwriting", file=sys.stderr)
         return 2
+    run_as_batch()  # before rclpy starts any thread: every thread of the recorder inherits it
     rclpy.init(args=[])  # the arguments are ours (argparse): none is for rcl
     recorder = Recorder(
         output,

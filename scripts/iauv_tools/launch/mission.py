@@ -48,6 +48,7 @@ from iauv_tools.launch.mission_config import (
 )
 from iauv_tools.launch.monitor import MONITOR, MissionMonitor
 from iauv_tools.live.port import port_problem
+from iauv_tools.scheduling import run_as_batch
 
 RECORDER = "/iauv_tools/recorder"
 # Room kept for mission.json, metrics.json and the figures (under 1 MB in a mission) should the bag fill the disk.
@@ -292,6 +293,7 @@ def run(arguments: Any, console: Console) -> int:
     try:
         for process in processes:
             process.start(env)
+        run_as_batch()  # the monitor's threads; only after the processes started, which would inherit it
         say(
             "started the recorder, the stack"
             + ("; driving an external simulator" if arguments.external_sim else " and the simulator")

@@ -1,7 +1,8 @@
 """`scripts/iauv live [PORT]`: serve the running graph (of this ROS domain) to Foxglove (iauv_tools.live.bridge).
 
 The port is checked before anything starts: one line and exit status 2 if it is taken or cannot be
-bound. SIGINT and SIGTERM stop the server.
+bound. SIGINT and SIGTERM stop the server. It runs at SCHED_BATCH (iauv_tools.scheduling): a viewer
+never preempts the nodes it shows.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from rclpy.parameter import Parameter
 from iauv_tools.cli import build_parser
 from iauv_tools.live.bridge import ClientInterest, LiveBridge
 from iauv_tools.live.port import port_problem
+from iauv_tools.scheduling import run_as_batch
 
 PROG = "scripts/iauv live"
 
@@ -27,6 +29,7 @@ def main(argv: list[str]) -> int:
     if problem:
         print(f"{PROG}: error: {problem}", file=sys.stderr)
         return 2
+    run_as_batch()  # before the server's and rclpy's threads start: they inherit it
     interest = ClientInterest()
     server = foxglove.start_server(name="iauv", host=arguments.host, port=arguments.port, server_listener=interest)
     print(f"[live] serving the graph on ws://{arguments.host}:{server.port} (Foxglove: Open connection)", flush=True)
