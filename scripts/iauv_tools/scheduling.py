@@ -14,15 +14,20 @@ niced recorder would. docs/architecture.md, "Off the control loop", has the figu
 
 from __future__ import annotations
 
-import contextlib
 import os
 from pathlib import Path
 
 
-def run_as_batch() -> None:
+def run_as_batch() -> str | None:
     """Every thread of this process at SCHED_BATCH (sched(7)); threads started later inherit the policy
     of the thread that starts them, and so do child processes: call it after starting any process that
-    must keep the normal policy."""
+    must keep the normal policy. Any process may take it; where a sandbox forbids it (seccomp), the
+    process keeps the normal policy and the reason is returned, for a warning."""
     for task in Path("/proc/self/task").iterdir():
-        with contextlib.suppress(ProcessLookupError):  # a thread that ended since the listing
+        try:
             os.sched_setscheduler(int(task.name), os.SCHED_BATCH, os.sched_param(0))
+        except ProcessLookupError:  # a thread that ended since the listing
+            continue
+        except OSError as error:
+            return f"not at SCHED_BATCH ({error.strerror}): its wake-ups may preempt the control loop"
+    return None

@@ -1,9 +1,11 @@
 """iauv_tools.scheduling.run_as_batch: every thread of the process at SCHED_BATCH, those it had and
 those it starts later, and the processes it starts after it (why the mission calls it only once its
-processes run). In a process of its own: the test runner's children must keep the normal policy."""
+processes run). In a process of its own: the test runner's children must keep the normal policy. Where
+the policy is refused, the process goes on and says why."""
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import subprocess
@@ -12,6 +14,7 @@ import sys
 import pytest
 
 from iauv_tools.environment import REPO
+from iauv_tools.scheduling import run_as_batch
 
 pytestmark = pytest.mark.process
 
@@ -31,7 +34,7 @@ earlier = threading.Thread(target=waiting)
 earlier.start()
 child = "import os; print(os.sched_getscheduler(0))"
 seen["child started before"] = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE)
-run_as_batch()
+assert run_as_batch() is None
 seen["main thread"] = policy()
 later = threading.Thread(target=lambda: seen.__setitem__("later thread", policy()))
 later.start()
@@ -51,3 +54,12 @@ def test_every_thread_and_every_later_child_runs_at_batch_and_an_earlier_child_k
     batch = {k: v for k, v in seen.items() if k != "child started before"}
     assert batch == dict.fromkeys(batch, os.SCHED_BATCH) and len(batch) == 4, seen
     assert seen["child started before"] == os.SCHED_OTHER, seen
+
+
+def test_a_refused_policy_is_said_and_the_process_goes_on(monkeypatch: pytest.MonkeyPatch) -> None:
+    def refuse(*_: object) -> None:
+        raise PermissionError(errno.EPERM, "Operation not permitted")
+
+    monkeypatch.setattr(os, "sched_setscheduler", refuse)
+    problem = run_as_batch()
+    assert problem is not None and "Operation not permitted" in problem and "SCHED_BATCH" in problem

@@ -293,7 +293,8 @@ def main(argv: list[str]) -> int:
     if output.exists():
         print(f"scripts/iauv record: {output} exists already; not overwriting", file=sys.stderr)
         return 2
-    run_as_batch()  # before rclpy starts any thread: every thread of the recorder inherits it
+    if problem := run_as_batch():  # before rclpy starts any thread: every thread of the recorder inherits it
+        print(f"scripts/iauv record: {problem}", file=sys.stderr)
     rclpy.init(args=[])  # the arguments are ours (argparse): none is for rcl
     recorder = Recorder(
         output,

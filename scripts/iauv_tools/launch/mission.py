@@ -293,7 +293,8 @@ def run(arguments: Any, console: Console) -> int:
     try:
         for process in processes:
             process.start(env)
-        run_as_batch()  # the monitor's threads; only after the processes started, which would inherit it
+        if problem := run_as_batch():  # the monitor's threads; only after the processes started (they inherit it)
+            say(f"the orchestrator is {problem}")
         say(
             "started the recorder, the stack"
             + ("; driving an external simulator" if arguments.external_sim else " and the simulator")

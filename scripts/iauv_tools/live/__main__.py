@@ -29,7 +29,8 @@ def main(argv: list[str]) -> int:
     if problem:
         print(f"{PROG}: error: {problem}", file=sys.stderr)
         return 2
-    run_as_batch()  # before the server's and rclpy's threads start: they inherit it
+    if problem := run_as_batch():  # before the server's and rclpy's threads start: they inherit it
+        print(f"{PROG}: {problem}", file=sys.stderr)
     interest = ClientInterest()
     server = foxglove.start_server(name="iauv", host=arguments.host, port=arguments.port, server_listener=interest)
     print(f"[live] serving the graph on ws://{arguments.host}:{server.port} (Foxglove: Open connection)", flush=True)
