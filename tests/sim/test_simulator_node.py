@@ -308,9 +308,10 @@ def test_a_silent_controller_is_no_longer_waited_for_and_its_actuators_go_to_the
 
 
 def stop_stub(stub: subprocess.Popen, log: Path) -> None:
-    """SIGINT, and SIGKILL if the stub has not exited 30 s later: once in a fresh-clone suite, on a loaded
-    machine, it had not (rclpy.spin with rclpy's signal handlers), and the test of the simulator failed
-    for it. Its threads' stacks (tests.support.stub_controller, SIGUSR1) then go into a warning."""
+    """SIGINT, and SIGKILL if the stub has not exited 30 s later: twice in fresh-clone suites it had not
+    (blocked in rclpy.spin's wait, its stack showed; it now waits 0.1 s at a time), and once the test of
+    the simulator failed for it. Its threads' stacks (tests.support.stub_controller, SIGUSR1) then go
+    into a warning."""
     stub.send_signal(signal.SIGINT)
     try:
         stub.wait(30)

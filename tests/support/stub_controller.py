@@ -98,7 +98,10 @@ def main(argv: list[str]) -> None:
     if arguments.stall_at is not None:
         node.before_answer = lambda: time.sleep(arguments.stall_for) if node.ticks == arguments.stall_at else None
     try:
-        rclpy.spin(node)
+        # Back in Python every 0.1 s: twice in fresh-clone suites SIGINT left rclpy.spin blocked in its
+        # wait for good (rclpy's own handling of the signal never woke it, and no message came to).
+        while rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
