@@ -99,7 +99,7 @@ def main(argv: list[str]) -> None:
         node.before_answer = lambda: time.sleep(arguments.stall_for) if node.ticks == arguments.stall_at else None
     try:
         # Back in Python every 0.1 s: twice in fresh-clone suites SIGINT left rclpy.spin blocked in its
-        # wait for good (rclpy's own handling of the signal never woke it, and no message came to).
+        # wait for good (rclpy's own handling of the signal never woke it, and no message came to wake it).
         while rclpy.ok():
             rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
