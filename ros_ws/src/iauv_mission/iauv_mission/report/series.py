@@ -6,11 +6,21 @@ fingertip force sensors otherwise); the controllers' state topics give reference
 robot description and joint_states give the gripper and the fingertips in world (forward kinematics of
 the true vehicle pose). When the simulator restarted during the recording, the series are those of the
 last run. Images are not read.
+
+A mission's bag holds some 13 messages a tick of what the series are built from (45 thousand in a
+35-s mission), each deserialized into objects that stay alive until the arrays are built. Python's
+cyclic garbage collector, triggered by the count of objects allocated, went over the growing heap
+again and again: three quarters of the time spent deserializing (1.7 s against 0.43 s with it paused,
+a 35-s mission's bag on a slow 2-core host). The messages hold no reference cycles, so they are
+freed by reference counting alike; `load_series` pauses the collector (`collector_paused`).
 """
 
 from __future__ import annotations
 
+import gc
 from collections import defaultdict
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -172,7 +182,26 @@ def read_messages(bag: Path, until_ns: int | None = None) -> tuple[dict[str, lis
     return messages, restarts
 
 
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector off for the block (module docstring), and on again after it
+    if it was on before, also when the block raises."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def load_series(bag: Path, until_ns: int | None = None) -> MissionSeries:
+    """The series of a mission bag (module docstring), with the cyclic garbage collector paused."""
+    with collector_paused():
+        return series_of(bag, until_ns)
+
+
+def series_of(bag: Path, until_ns: int | None) -> MissionSeries:
     m, restarts = read_messages(bag, until_ns)
     if not m.get("ground_truth/odom"):
         raise ValueError(f"{bag} has no /iauv/ground_truth/odom: not a mission bag of our simulator")
