@@ -5,14 +5,19 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+import yaml
 from iauv_common.parameter_files import (
+    SAFE_LOADER,
     ParameterFileError,
     flatten,
     load_parameter_file,
     merge,
     package_defaults,
     unflatten,
+    yaml_document,
 )
+
+from iauv_tools.environment import REPO
 
 
 def test_the_parameters_of_the_first_node_entry_are_read(tmp_path: Path) -> None:
@@ -47,3 +52,19 @@ def test_merge_lays_an_override_over_nested_defaults_without_changing_either() -
 def test_every_package_finds_its_defaults_through_the_ament_index() -> None:
     assert package_defaults("iauv_control", "control")["control_period"] == 0.01
     assert "phases" in package_defaults("iauv_mission", "sequencer")
+
+
+def test_the_yaml_reader_is_libyamls_and_reads_every_configuration_as_yaml_safe_load_does() -> None:
+    assert SAFE_LOADER is yaml.CSafeLoader  # the pinned PyYAML wheel carries libyaml
+    files = [*REPO.glob("ros_ws/src/*/config/*.yaml"), *REPO.glob("config/*.yaml"), *REPO.glob("campaigns/*.yaml")]
+    assert len(files) > 10
+    for path in files:
+        text = path.read_text()
+        assert yaml_document(text) == yaml.safe_load(text), path
+    tricky = "a: 1e-3\nb: 0x10\nc: .inf\nd: ~\ne: 2026-12-25\nf: yes\ng: '007'\nh: !!str 1.5\n"
+    assert yaml_document(tricky) == yaml.safe_load(tricky)
+    with pytest.raises(yaml.YAMLError) as caught:
+        yaml_document("a: [1")
+    assert (caught.value.problem_mark.line, caught.value.problem_mark.column) == (0, 5)  # line 1, column 6
+    with pytest.raises(yaml.constructor.ConstructorError):
+        yaml_document("!!python/object/apply:os.system ['true']")  # a safe loader builds no Python objects

@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 import yaml
 from iauv_common.object_model import ObjectModel
-from iauv_common.parameter_files import ParameterFileError, merge, package_defaults
+from iauv_common.parameter_files import ParameterFileError, merge, package_defaults, yaml_document
 from iauv_common.ros.stack_node import StackNodeConfig
 from iauv_common.validation import ConfigurationError, Schema, field, validated
 from iauv_mission.config import PhaseSettings, SequencerParameters
@@ -113,7 +113,7 @@ class MissionConfig:
 
 def read_yaml(path: Path, what: str) -> Any:
     try:
-        return yaml.safe_load(path.read_text())
+        return yaml_document(path.read_text())
     except OSError as error:
         raise ConfigurationError([f"{what} {path}: {error.strerror.lower()}"]) from None
     except yaml.YAMLError as error:

@@ -13,6 +13,22 @@ from typing import Any
 import yaml
 from ament_index_python.packages import get_package_share_directory
 
+# libyaml's parser, with PyYAML's safe constructors: the same documents as yaml.safe_load (tests/common/
+# test_parameter_files.py::test_the_yaml_reader_is_libyamls_and_reads_every_configuration_as_yaml_safe_load_does);
+# a stack's process reads some 17 parameter files as it starts, 0.07 s for the packages' 8 defaults
+# through the pure-Python parser against 0.01 s.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def yaml_document(text: str) -> Any:
+    """The YAML document `text`, as yaml.safe_load reads it; for text that is not valid YAML, the
+    yaml.YAMLError of yaml.safe_load, whose mark points at the problem (libyaml's can point past it:
+    line 2, column 1 for "a: [1", against line 1, column 6)."""
+    try:
+        return yaml.load(text, Loader=SAFE_LOADER)
+    except yaml.YAMLError:
+        return yaml.safe_load(text)
+
 
 class ParameterFileError(ValueError):
     """A parameter file that cannot be read; the message names the file and the problem."""
@@ -26,7 +42,7 @@ def config_file(package: str, name: str) -> Path:
 def load_parameter_file(path: str | Path) -> dict[str, Any]:
     """The `ros__parameters` mapping of a parameter file (its first node entry, usually `/**`)."""
     try:
-        document = yaml.safe_load(Path(path).read_text())
+        document = yaml_document(Path(path).read_text())
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
