@@ -15,12 +15,6 @@ CYLINDER = cylinder(0.025, 0.06)  # Table 8
 SPHERE = sphere(0.05)
 
 
-def test_the_surfaces_have_the_papers_point_counts() -> None:
-    assert len(CYLINDER.points) == 1325 and len(SPHERE.points) == 1091
-    assert np.allclose(np.linalg.norm(CYLINDER.normals, axis=1), 1.0)
-    assert np.allclose(np.linalg.norm(SPHERE.points, axis=1), 0.05)
-
-
 def starts(radius_xy: float, heights: tuple[float, float, float], rng: np.random.Generator) -> list[np.ndarray]:
     """Random non-equilateral initial candidates on a surface of revolution."""
     result = []

@@ -19,6 +19,9 @@ GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
 
 
 NEIGHBOURS = 16
+# Rows of the distance matrix computed at a time by Surface.build: 64 x 1325 x 3 differences are 2 MB,
+# where the whole matrix at once took 42 MB (and its pages, faulted in afresh, a third of the time).
+DISTANCE_ROWS = 64
 
 
 @dataclass(frozen=True)
@@ -31,10 +34,15 @@ class Surface:
 
     @staticmethod
     def build(name: str, points: Array, normals: Array, spacing: float) -> Surface:
-        """The surface with the NEIGHBOURS nearest points of each point, for the planner's steps."""
-        distances = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
-        np.fill_diagonal(distances, np.inf)
-        neighbours = np.argsort(distances, axis=1)[:, :NEIGHBOURS]
+        """The surface with the NEIGHBOURS nearest points of each point, for the planner's steps: each
+        row of the distance matrix (the point itself at infinity) sorted, DISTANCE_ROWS rows at a time
+        (the same distances and the same sort of each row as for the whole matrix at once)."""
+        neighbours = np.empty((len(points), NEIGHBOURS), dtype=np.int64)
+        for start in range(0, len(points), DISTANCE_ROWS):
+            rows = points[start : start + DISTANCE_ROWS]
+            distances = np.linalg.norm(rows[:, None, :] - points[None, :, :], axis=2)
+            distances[np.arange(len(rows)), np.arange(start, start + len(rows))] = np.inf
+            neighbours[start : start + len(rows)] = np.argsort(distances, axis=1)[:, :NEIGHBOURS]
         return Surface(name, points, normals, spacing, neighbours)
 
 
