@@ -53,6 +53,16 @@ def cpu_seconds(pid: int) -> tuple[str, float] | None:
     return name, (int(fields[11]) + int(fields[12])) / TICKS
 
 
+def sample_processes(root: int, cpu: dict[int, tuple[str, float]]) -> None:
+    """The name and CPU time so far of `root` and each of its descendants into `cpu` (by pid). A
+    process keeps the name it was first seen with: once it has exited, and until it is reaped, its
+    command line reads empty (the stack stops while the simulator still flushes)."""
+    for pid in descendants(root):
+        sample = cpu_seconds(pid)
+        if sample is not None:
+            cpu[pid] = (cpu[pid][0] if pid in cpu else sample[0], sample[1])
+
+
 def simulator_alive(cpu: dict[int, tuple[str, float]]) -> bool:
     return any(name == "simulator" and Path(f"/proc/{pid}").exists() for pid, (name, _) in cpu.items())
 
@@ -66,10 +76,7 @@ def run_mission(out: Path, live: int | None) -> dict[str, float]:
     cpu: dict[int, tuple[str, float]] = {}
     running: dict[int, tuple[str, float]] = {}  # the samples while the simulator ran
     while process.poll() is None:
-        for pid in descendants(process.pid):
-            sample = cpu_seconds(pid)
-            if sample is not None:
-                cpu[pid] = sample
+        sample_processes(process.pid, cpu)
         if simulator_alive(cpu):
             running = dict(cpu)
         time.sleep(0.5)
