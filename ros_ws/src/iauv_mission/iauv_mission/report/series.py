@@ -195,13 +195,9 @@ def collector_paused() -> Iterator[None]:
             gc.enable()
 
 
+@collector_paused()
 def load_series(bag: Path, until_ns: int | None = None) -> MissionSeries:
     """The series of a mission bag (module docstring), with the cyclic garbage collector paused."""
-    with collector_paused():
-        return series_of(bag, until_ns)
-
-
-def series_of(bag: Path, until_ns: int | None) -> MissionSeries:
     m, restarts = read_messages(bag, until_ns)
     if not m.get("ground_truth/odom"):
         raise ValueError(f"{bag} has no /iauv/ground_truth/odom: not a mission bag of our simulator")
