@@ -1,14 +1,17 @@
 """iauv_tools.launch.launcher: a process is stopped with SIGINT once, then SIGTERM after its grace time,
-its whole group; stop_all interrupts every process before it waits for any."""
+its whole group; stop_all interrupts every process before it waits for any; a process gets SIGTERM when
+the orchestrator that started it dies."""
 
 from __future__ import annotations
 
+import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
 
+from iauv_tools.environment import REPO
 from iauv_tools.launch.launcher import NodeProcess, stop_all
 
 pytestmark = pytest.mark.process
@@ -105,3 +108,30 @@ def test_a_process_never_started_or_already_gone_stops_quietly(tmp_path: Path) -
     gone.process.wait(60.0)
     gone.stop()
     assert gone.exit_code() == 0 and gone.expected_exit
+
+
+# An orchestrator that starts one CHILD and is then killed outright (SIGKILL: it stops nothing).
+ORCHESTRATOR = """
+import sys, time
+from pathlib import Path
+from iauv_tools.launch.launcher import NodeProcess
+child = NodeProcess("child", [sys.executable, "-c", sys.argv[1], "exit"], Path(sys.argv[2]))
+child.start({})
+while True:
+    time.sleep(1)
+"""
+
+
+def test_a_process_gets_sigterm_when_the_orchestrator_that_started_it_is_killed(tmp_path: Path) -> None:
+    """It is in a session of its own, which no signal to the orchestrator's group reaches: without
+    iauv_tools.parent_death it ran on, orphaned, in the mission's domain."""
+    log = tmp_path / "child.log"
+    orchestrator = subprocess.Popen([sys.executable, "-c", ORCHESTRATOR, CHILD, str(log)], cwd=REPO)
+    child = NodeProcess("child", [], log)
+    deadline = time.monotonic() + 60.0
+    while not (log.is_file() and "READY" in log.read_text()):
+        assert time.monotonic() < deadline, "the child never got ready"
+        time.sleep(0.01)
+    orchestrator.kill()
+    orchestrator.wait()
+    wait_for_note(child, "TERM")

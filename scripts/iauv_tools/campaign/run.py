@@ -2,7 +2,7 @@
 own and a ROS domain of its own (the mission leases one: the worker's environment has no
 ROS_DOMAIN_ID), and the run's result row.
 
-The mission is a child process in a session of its own that dies with the worker (PR_SET_PDEATHSIG):
+The mission is a child process in a session of its own that dies with the worker (iauv_tools.parent_death):
 a worker killed mid-run leaves no mission behind, and Dask hands the run to another worker, which
 starts it again from nothing. A mission that outlives its wall timeout is interrupted (SIGINT, as a
 user's Ctrl-C: it stops its processes and writes what it has), then killed. A campaign that is
@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import ctypes
 import hashlib
 import json
 import os
@@ -31,12 +30,12 @@ import yaml
 from iauv_common.atomic_files import write_json_atomically, write_text_atomically
 
 from iauv_tools.campaign.success import shortfalls
+from iauv_tools.parent_death import terminated_with_parent
 
 IAUV = Path(__file__).resolve().parents[2] / "iauv"  # this checkout's entrypoint, on every worker
 RESULT = "result.json"
 ATTEMPT = "attempt"  # host and pid of the mission under way
 CANCELLED = "cancelled"  # the campaign stopped this run: it gives no row
-PR_SET_PDEATHSIG = 1
 STOP_GRACE = 30.0  # [s] from SIGINT to SIGKILL
 _UNDER_WAY: dict[Path, subprocess.Popen] = {}  # this worker's missions, by run folder
 
@@ -110,10 +109,6 @@ async def stop_runs_under_way(grace: float = STOP_GRACE) -> int:
     return len(under_way)
 
 
-def _die_with_parent() -> None:
-    ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
-
-
 def _stop(process: subprocess.Popen) -> None:
     try:
         os.killpg(process.pid, signal.SIGINT)
@@ -146,7 +141,12 @@ def run_mission(run: dict[str, Any], root: str, keep_bags: str) -> dict[str, Any
     timed_out = False
     with open(folder / "mission.log", "w") as log:
         process = subprocess.Popen(
-            command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True, preexec_fn=_die_with_parent
+            command,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            env=env,
+            start_new_session=True,
+            preexec_fn=terminated_with_parent(),
         )
         write_text_atomically(folder / ATTEMPT, f"{socket.gethostname()} {process.pid}\n")
         _UNDER_WAY[folder] = process

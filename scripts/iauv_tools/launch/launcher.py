@@ -1,5 +1,7 @@
 """Starting the stack's processes in place of launch files: parameter files, the namespace, sim time,
-one log per process, and a clean shutdown (SIGINT, then SIGTERM, then SIGKILL, to the whole group)."""
+one log per process, and a clean shutdown (SIGINT, then SIGTERM, then SIGKILL, to the whole group).
+Each process is in a session of its own and gets SIGTERM if the orchestrator dies without stopping it
+(iauv_tools.parent_death)."""
 
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ from typing import IO
 from iauv_common.contract import NAMESPACE
 
 from iauv_tools import environment
+from iauv_tools.parent_death import terminated_with_parent
 
 
 @dataclass
@@ -32,7 +35,12 @@ class NodeProcess:
         self.log.parent.mkdir(parents=True, exist_ok=True)
         self.handle = open(self.log, "w")  # noqa: SIM115 - the process writes it until stop()
         self.process = subprocess.Popen(
-            self.command, stdout=self.handle, stderr=subprocess.STDOUT, env=env, start_new_session=True
+            self.command,
+            stdout=self.handle,
+            stderr=subprocess.STDOUT,
+            env=env,
+            start_new_session=True,
+            preexec_fn=terminated_with_parent(),  # SIGTERM if the orchestrator dies without stopping it
         )
 
     def exit_code(self) -> int | None:
