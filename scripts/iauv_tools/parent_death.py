@@ -20,8 +20,7 @@ import signal
 from collections.abc import Callable
 
 PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
-_LIBC = ctypes.CDLL(None, use_errno=True)  # resolved here, not in the child between fork and exec
-_PRCTL = _LIBC.prctl
+_PRCTL = ctypes.CDLL(None, use_errno=True).prctl  # resolved here, not in the child between fork and exec
 PARENT_GONE_STATUS = 125  # the child's exit status when its parent died before the request was made
 
 

@@ -126,12 +126,10 @@ def test_a_process_gets_sigterm_when_the_orchestrator_that_started_it_is_killed(
     """It is in a session of its own, which no signal to the orchestrator's group reaches: without
     iauv_tools.parent_death it ran on, orphaned, in the mission's domain."""
     log = tmp_path / "child.log"
+    log.touch()  # read by wait_for_note until the orchestrator opens it for its child
     orchestrator = subprocess.Popen([sys.executable, "-c", ORCHESTRATOR, CHILD, str(log)], cwd=REPO)
-    child = NodeProcess("child", [], log)
-    deadline = time.monotonic() + 60.0
-    while not (log.is_file() and "READY" in log.read_text()):
-        assert time.monotonic() < deadline, "the child never got ready"
-        time.sleep(0.01)
+    child = NodeProcess("child", [], log)  # the one the orchestrator started, for wait_for_note
+    wait_for_note(child, "READY")
     orchestrator.kill()
     orchestrator.wait()
     wait_for_note(child, "TERM")
